@@ -1,0 +1,55 @@
+"""Automation: tests, lint, benchmarks, the report and the full reproduction.
+
+Every session installs the CPU build of torch first (a bare ``torch`` requirement would pull a
+multi-GB CUDA build), then the project with its ``dev`` extra.
+"""
+
+from __future__ import annotations
+
+import os
+
+import nox
+
+nox.options.sessions = ["tests"]
+nox.options.default_venv_backend = "venv"
+nox.options.reuse_existing_virtualenvs = True
+nox.options.download_python = "never"
+
+TORCH = "torch==2.13.0"
+ENV = {"MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "PYTHONHASHSEED": "0"}
+
+
+def _install(session: nox.Session) -> None:
+    """Install CPU torch, then the project and its development tools."""
+    session.install(TORCH)
+    session.install("-e", ".[dev]")
+
+
+@nox.session
+def tests(session: nox.Session) -> None:
+    """The default test suite (fast tests; slow ones are in the ``slow`` session)."""
+    _install(session)
+    session.run("pytest", "-q", "-p", "no:cacheprovider", *session.posargs, env=ENV)
+
+
+@nox.session
+def slow(session: nox.Session) -> None:
+    """Long end-to-end tests (resume after signals, full evaluation protocols)."""
+    _install(session)
+    session.run("pytest", "-q", "-m", "slow", *session.posargs, env=ENV)
+
+
+@nox.session
+def lint(session: nox.Session) -> None:
+    """Static checks with ruff."""
+    session.install("ruff>=0.5")
+    session.run("ruff", "check", "wam", "hydra_plugins", "tests", "benchmarks", "noxfile.py")
+
+
+@nox.session
+def bench(session: nox.Session) -> None:
+    """Speed figures (printed, never asserted): topology, env step, policy update."""
+    _install(session)
+    for script in sorted(os.listdir("benchmarks")):
+        if script.startswith("bench_") and script.endswith(".py"):
+            session.run("python", f"benchmarks/{script}", env=ENV)

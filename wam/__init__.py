@@ -1,0 +1,1 @@
+"""wam: whole-arm manipulation learning in topology coordinates."""

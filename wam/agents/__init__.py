@@ -1,0 +1,1 @@
+"""Learning agents: the paper's recurrent actor-critic and RecurrentPPO construction."""

@@ -1,0 +1,323 @@
+"""The paper's recurrent actor-critic network as an sb3-contrib ``RecurrentPPO`` policy.
+
+Yuan et al. (ICRA 2019) feed the Writhe matrix and the Laplacian coordinates into separate first
+layers, merge them in a second fully-connected layer, run an LSTM on the result and map the LSTM
+state with three independent linear layers to the value, the action mean (Tanh) and the action
+standard deviation (Softplus). The base layers use ReLU.
+
+Two classes implement this on top of sb3-contrib without forking it:
+
+* :class:`TopologyExtractor` -- the two-layer base (one first layer per observation key).
+* :class:`TopologyLstmPolicy` -- a :class:`RecurrentActorCriticPolicy` with a single LSTM shared by
+  actor and critic, no MLP between LSTM and heads, and a *state-dependent* standard deviation
+  (sb3-contrib only offers a state-independent ``log_std`` parameter). It also replaces the LSTM
+  unrolling with a single ``nn.LSTM`` call whenever episode starts only occur at the first step of
+  each sequence, which is always the case for the batches built by ``RecurrentPPO``.
+
+Nothing here knows about the simulator or the environment.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from sb3_contrib.common.recurrent.policies import RecurrentActorCriticPolicy
+from stable_baselines3.common.distributions import DiagGaussianDistribution, Distribution
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, MlpExtractor
+from stable_baselines3.common.type_aliases import Schedule
+from torch import nn
+from torch.distributions import Normal
+
+__all__ = ["TopologyExtractor", "TopologyLstmPolicy"]
+
+
+class TopologyExtractor(BaseFeaturesExtractor):
+    """The two fully-connected base layers of the paper's network.
+
+    Each observation key (e.g. ``"writhe"`` ``(20, 14)``, ``"laplacian"`` ``(38, 3)``,
+    ``"positions"`` ``(38, 3)``) is flattened and goes through its own ``Linear + ReLU`` first layer
+    of width ``branch_dim``; the branch outputs are concatenated and passed through a second
+    ``Linear + ReLU`` of width ``features_dim``. Keys are processed in sorted order so that the
+    parameter layout (and the concatenation order) does not depend on the order of the ``Dict``.
+
+    :param observation_space: ``spaces.Dict`` of ``Box`` spaces, at least one key.
+    :param branch_dim: width of each per-key first layer.
+    :param features_dim: width of the second (merging) layer, i.e. the LSTM input size.
+    """
+
+    def __init__(
+        self,
+        observation_space: gym.Space,
+        branch_dim: int = 128,
+        features_dim: int = 128,
+    ) -> None:
+        if not isinstance(observation_space, spaces.Dict) or len(observation_space.spaces) == 0:
+            raise ValueError(
+                f"TopologyExtractor needs a non-empty spaces.Dict, got {observation_space!r}"
+            )
+        for key, space in observation_space.spaces.items():
+            if not isinstance(space, spaces.Box):
+                raise ValueError(f"observation key {key!r} must be a Box, got {space!r}")
+        super().__init__(observation_space, features_dim)
+        self.keys: list[str] = sorted(observation_space.spaces)
+        self.branches = nn.ModuleDict(
+            {
+                key: nn.Sequential(
+                    nn.Flatten(),
+                    nn.Linear(
+                        int(np.prod(observation_space.spaces[key].shape)),
+                        branch_dim,
+                    ),
+                    nn.ReLU(),
+                )
+                for key in self.keys
+            }
+        )
+        self.merge = nn.Sequential(
+            nn.Linear(branch_dim * len(self.keys), features_dim),
+            nn.ReLU(),
+        )
+
+    def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
+        """Map a batch of observations to features.
+
+        :param observations: ``{key: (B, *shape)}`` float tensors (the keys of the space).
+        :return: ``(B, features_dim)`` features.
+        """
+        branch_out = [self.branches[key](observations[key]) for key in self.keys]
+        return self.merge(th.cat(branch_out, dim=1))
+
+
+def _inverse_softplus(y: float) -> float:
+    """Return ``x`` with ``softplus(x) == y`` (``y > 0``), computed stably as ``log(expm1(y))``."""
+    return y + math.log(-math.expm1(-y))
+
+
+class TopologyLstmPolicy(RecurrentActorCriticPolicy):
+    """Recurrent actor-critic of Yuan et al. (2019) for ``RecurrentPPO``.
+
+    Architecture (``B`` = batch, ``h`` = ``lstm_hidden_size``, ``A`` = 14 action dims)::
+
+        obs dict --TopologyExtractor--> (B, features_dim) --LSTM--> latent (B, h)
+        latent --Linear(h, 1)----------------------> value            (B, 1)
+        latent --Linear(h, A)--Tanh----------------> action mean      (B, A) in [-1, 1]
+        latent --Linear(h, A)--Softplus-- + floor -> action std       (B, A) > std_floor
+
+    Actions are sampled from ``Normal(mean, std)`` *without* squashing; the log-probability is
+    that of the unsquashed Gaussian sample and SB3 clips the action to the ``Box`` outside the
+    policy, as for its standard Gaussian policies.
+
+    The LSTM is shared by actor and critic (``shared_lstm=True, enable_critic_lstm=False``). Note
+    that in that configuration sb3-contrib *detaches* the LSTM output before the value head: the
+    value loss only trains ``value_net``; the LSTM and the base layers are trained by the policy
+    (and entropy) loss alone.
+
+    sb3-contrib's policy has a state-independent ``log_std`` parameter. This class overrides:
+
+    * ``_build`` -- builds the Tanh mean head, the Softplus std head and the value head (no
+      ``log_std`` parameter is created), applies the usual orthogonal initialisation to the other
+      layers, and initialises the std head so that the initial std equals ``initial_std`` for every
+      input (zero weights, bias ``softplus^-1(initial_std - std_floor)``).
+    * ``_get_action_dist_from_latent`` -- returns the ``DiagGaussianDistribution`` with the
+      per-sample mean and std. ``forward``, ``get_distribution`` (hence ``predict``) and
+      ``evaluate_actions`` all build their distribution through it.
+    * ``_process_sequence`` -- same result as sb3-contrib's, but one ``nn.LSTM`` call over the
+      whole padded batch when episode starts occur only at the first step of each sequence.
+    * ``_get_constructor_parameters`` -- so that ``policy.save``/``load`` rebuild the same network.
+
+    :param initial_std: std of the action distribution at initialisation, for any input. An
+        initial std near ``e^-1`` worked well with actions clipped to ``[-1, 1]``.
+    :param std_floor: constant added to the Softplus output so that the std never collapses to 0.
+    :param net_arch: hidden layers between the LSTM and the heads; empty (the paper's network) by
+        default.
+    :param lstm_hidden_size: LSTM width ``h``.
+    All other parameters are those of :class:`RecurrentActorCriticPolicy`; ``use_sde`` must be
+    False and ``log_std_init`` is ignored (kept for SB3's save/load plumbing).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Space,
+        lr_schedule: Schedule,
+        net_arch: list[int] | dict[str, list[int]] | None = None,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        ortho_init: bool = True,
+        use_sde: bool = False,
+        log_std_init: float = 0.0,
+        full_std: bool = True,
+        use_expln: bool = False,
+        squash_output: bool = False,
+        features_extractor_class: type[BaseFeaturesExtractor] = TopologyExtractor,
+        features_extractor_kwargs: dict[str, Any] | None = None,
+        share_features_extractor: bool = True,
+        normalize_images: bool = True,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+        lstm_hidden_size: int = 128,
+        n_lstm_layers: int = 1,
+        shared_lstm: bool = True,
+        enable_critic_lstm: bool = False,
+        lstm_kwargs: dict[str, Any] | None = None,
+        initial_std: float = math.exp(-1),
+        std_floor: float = 1e-3,
+    ) -> None:
+        if use_sde:
+            raise ValueError("TopologyLstmPolicy has its own state-dependent std; use_sde=False")
+        if not isinstance(action_space, spaces.Box):
+            raise ValueError(f"TopologyLstmPolicy needs a Box action space, got {action_space!r}")
+        if not initial_std > std_floor >= 0.0:
+            raise ValueError(f"need initial_std > std_floor >= 0, got {initial_std}, {std_floor}")
+        # Read by _build(), which the parent constructor calls.
+        self.initial_std = float(initial_std)
+        self.std_floor = float(std_floor)
+        super().__init__(
+            observation_space,
+            action_space,
+            lr_schedule,
+            [] if net_arch is None else net_arch,
+            activation_fn,
+            ortho_init,
+            use_sde,
+            log_std_init,
+            full_std,
+            use_expln,
+            squash_output,
+            features_extractor_class,
+            features_extractor_kwargs,
+            share_features_extractor,
+            normalize_images,
+            optimizer_class,
+            optimizer_kwargs,
+            lstm_hidden_size,
+            n_lstm_layers,
+            shared_lstm,
+            enable_critic_lstm,
+            lstm_kwargs,
+        )
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        """Create the heads (value, Tanh mean, Softplus std) and the optimizer.
+
+        Replaces ``ActorCriticPolicy._build`` so that no ``log_std`` parameter exists. The
+        ``mlp_extractor`` maps the LSTM output (``lstm_output_dim``) to the heads' input; with the
+        default empty ``net_arch`` it is the identity. The LSTM itself is created afterwards by
+        ``RecurrentActorCriticPolicy.__init__``, which also rebuilds the optimizer over all
+        parameters.
+        """
+        if not isinstance(self.action_dist, DiagGaussianDistribution):
+            raise ValueError("TopologyLstmPolicy only supports a diagonal Gaussian action dist")
+        self._build_mlp_extractor()
+        assert isinstance(self.mlp_extractor, MlpExtractor)
+        latent_dim_pi = self.mlp_extractor.latent_dim_pi
+        action_dim = self.action_dist.action_dim
+
+        self.action_net = nn.Sequential(nn.Linear(latent_dim_pi, action_dim), nn.Tanh())
+        self.std_net = nn.Sequential(nn.Linear(latent_dim_pi, action_dim), nn.Softplus())
+        self.value_net = nn.Linear(self.mlp_extractor.latent_dim_vf, 1)
+
+        if self.ortho_init:
+            # Same gains as SB3's ActorCriticPolicy (sqrt(2) suits the ReLU base layers).
+            module_gains: dict[nn.Module, float] = {
+                self.mlp_extractor: np.sqrt(2),
+                self.action_net: 0.01,
+                self.value_net: 1.0,
+            }
+            if self.share_features_extractor:
+                module_gains[self.features_extractor] = np.sqrt(2)
+            else:
+                module_gains[self.pi_features_extractor] = np.sqrt(2)
+                module_gains[self.vf_features_extractor] = np.sqrt(2)
+            for module, gain in module_gains.items():
+                module.apply(partial(self.init_weights, gain=gain))
+
+        # The std head starts input-independent: std == initial_std exactly for any latent.
+        std_linear = self.std_net[0]
+        nn.init.zeros_(std_linear.weight)
+        nn.init.constant_(std_linear.bias, _inverse_softplus(self.initial_std - self.std_floor))
+
+        self.optimizer = self.optimizer_class(
+            self.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+        )
+
+    def action_mean_std(self, latent_pi: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        """Action mean and std from the actor latent.
+
+        :param latent_pi: ``(B, latent_dim_pi)`` output of ``mlp_extractor.forward_actor``.
+        :return: mean ``(B, A)`` in ``[-1, 1]`` and std ``(B, A)`` ``> std_floor``.
+        """
+        return self.action_net(latent_pi), self.std_net(latent_pi) + self.std_floor
+
+    def _get_action_dist_from_latent(self, latent_pi: th.Tensor) -> Distribution:
+        """Diagonal Gaussian with per-sample mean and std (replaces the ``log_std`` parameter).
+
+        :param latent_pi: ``(B, latent_dim_pi)`` actor latent.
+        :return: ``self.action_dist`` holding ``Normal(mean, std)`` with ``(B, A)`` parameters;
+            its ``log_prob`` sums over the action dims and gives ``(B,)``.
+        """
+        mean, std = self.action_mean_std(latent_pi)
+        # Set the Normal directly: DiagGaussianDistribution.proba_distribution takes a log std and
+        # would exponentiate it, a needless log/exp round trip for a per-sample std.
+        self.action_dist.distribution = Normal(mean, std)
+        return self.action_dist
+
+    @staticmethod
+    def _process_sequence(
+        features: th.Tensor,
+        lstm_states: tuple[th.Tensor, th.Tensor],
+        episode_starts: th.Tensor,
+        lstm: nn.LSTM,
+    ) -> tuple[th.Tensor, tuple[th.Tensor, th.Tensor]]:
+        """Run the LSTM over padded sequences, resetting the state at episode starts.
+
+        Equal to ``RecurrentActorCriticPolicy._process_sequence``, which unrolls the LSTM step by
+        step in Python as soon as any episode start is present. ``RecurrentPPO``'s buffer cuts
+        sequences at every episode start, and during collection/prediction sequences have length
+        1, so episode starts only ever occur at the first step of a sequence. Then resetting the
+        initial state of those sequences and running one ``nn.LSTM`` call over the whole batch is
+        exactly the same computation; other patterns fall back to the stock loop.
+
+        :param features: ``(n_seq * max_len, features_dim)``, sequence-major (as in sb3-contrib).
+        :param lstm_states: hidden and cell states, each ``(n_layers, n_seq, h)``.
+        :param episode_starts: ``(n_seq * max_len,)``, 1.0 where a new episode starts.
+        :param lstm: the ``nn.LSTM`` to run.
+        :return: output ``(n_seq * max_len, h)`` and final states, each ``(n_layers, n_seq, h)``.
+        """
+        n_seq = lstm_states[0].shape[1]
+        starts = episode_starts.reshape((n_seq, -1))
+        if starts.shape[1] > 1 and th.any(starts[:, 1:] != 0.0):
+            return RecurrentActorCriticPolicy._process_sequence(
+                features, lstm_states, episode_starts, lstm
+            )
+        # (n_seq * max_len, f) -> (max_len, n_seq, f)
+        features_sequence = features.reshape((n_seq, -1, lstm.input_size)).swapaxes(0, 1)
+        keep = (1.0 - starts[:, 0]).view(1, n_seq, 1)
+        lstm_output, new_states = lstm(
+            features_sequence, (keep * lstm_states[0], keep * lstm_states[1])
+        )
+        # (max_len, n_seq, h) -> (n_seq * max_len, h)
+        lstm_output = th.flatten(lstm_output.transpose(0, 1), start_dim=0, end_dim=1)
+        return lstm_output, new_states
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        """Constructor kwargs for ``policy.save``/``load`` (adds the LSTM and std-head ones)."""
+        data = super()._get_constructor_parameters()
+        data.update(
+            dict(
+                lstm_hidden_size=self.lstm_actor.hidden_size,
+                n_lstm_layers=self.lstm_actor.num_layers,
+                shared_lstm=self.shared_lstm,
+                enable_critic_lstm=self.enable_critic_lstm,
+                lstm_kwargs=self.lstm_kwargs,
+                initial_std=self.initial_std,
+                std_floor=self.std_floor,
+                share_features_extractor=self.share_features_extractor,
+            )
+        )
+        return data

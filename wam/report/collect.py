@@ -1,0 +1,362 @@
+"""Gather training/evaluation run directories into pandas frames.
+
+Layout: ``<root>/<experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/``. A run is complete only
+when ``summary.json`` exists and parses (it is written last by the trainer); incomplete runs appear
+in ``Collection.runs`` but contribute no numbers to the other frames, so that partial runs never
+leak into the reported statistics.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import yaml
+
+RUN_NAME = re.compile(
+    r"^(?P<scenario>[^-]+)-(?P<body>[^-]+)-(?P<obs>[^-]+)-sigma(?P<sigma>[0-9]+(?:\.[0-9]+)?)$"
+)
+SEED_NAME = re.compile(r"^seed=(?P<seed>[0-9]+)$")
+
+RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed"]
+RUNS_COLUMNS = [
+    *RUN_COLUMNS,
+    "complete",
+    "status",
+    "motion",
+    "episodes_total",
+    "timesteps",
+    "success_rate",
+    "final_linking_mean",
+    "wall_time_s",
+    "git_commit",
+    "machine",
+    "has_eval",
+    "eval_dir",
+    "eval_command",
+    "eval_git_commit",
+    "eval_machine",
+    "eval_wall_time_s",
+]
+EPISODE_COLUMNS = [
+    "episode",
+    "timesteps",
+    "reward_mean",
+    "reward_sum",
+    "final_linking",
+    "success",
+    "wall_time",
+]
+ONLINE_COLUMNS = ["episode", "linking", "success_rate", "n"]
+SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
+NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
+
+
+@dataclass
+class Collection:
+    """All runs under a root, as DataFrames.
+
+    ``runs``: one row per run directory (complete or not). ``episodes``, ``online_eval``,
+    ``success`` and ``noise`` hold the CSV rows of complete runs with the run columns
+    (path, experiment, scenario, body, obs, sigma, seed) prepended; in ``noise`` the column
+    ``sigma`` is the evaluation noise level and the run's training noise is ``train_sigma``.
+    """
+
+    root: Path
+    runs: pd.DataFrame
+    episodes: pd.DataFrame
+    online_eval: pd.DataFrame
+    success: pd.DataFrame
+    noise: pd.DataFrame
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def complete_runs(self) -> pd.DataFrame:
+        """Rows of ``runs`` whose summary.json exists and parsed."""
+        return self.runs[self.runs["complete"]]
+
+
+def _get(config: dict, dotted: str) -> Any:
+    """Look up ``a.b`` in a nested (or already flattened) config mapping."""
+    if dotted in config:
+        return config[dotted]
+    node: Any = config
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def _read_json(path: Path) -> dict:
+    with path.open(encoding="utf-8") as fh:
+        data = json.load(fh)
+    if not isinstance(data, dict):
+        raise ValueError("top level is not an object")
+    return data
+
+
+def _read_csv(path: Path, columns: Sequence[str]) -> pd.DataFrame:
+    frame = pd.read_csv(path)
+    absent = [c for c in columns if c not in frame.columns]
+    if absent:
+        raise ValueError(f"{path.name} lacks columns {absent}")
+    return frame
+
+
+def _float(value: Any) -> float:
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        return math.nan
+    return out
+
+
+def _identity(run_dir: Path, root: Path) -> dict[str, Any]:
+    """Run identity from the directory names; refined by config.yaml / summary.json later."""
+    rel = run_dir.relative_to(root)
+    name = RUN_NAME.match(run_dir.parent.name)
+    seed = SEED_NAME.match(run_dir.name)
+    return {
+        "path": str(rel),
+        "experiment": rel.parts[0] if len(rel.parts) >= 3 else "",
+        "scenario": name["scenario"] if name else None,
+        "body": name["body"] if name else None,
+        "obs": name["obs"] if name else None,
+        "sigma": float(name["sigma"]) if name else math.nan,
+        "seed": int(seed["seed"]) if seed else -1,
+    }
+
+
+def _read_run(run_dir: Path, root: Path, warnings: list[str]) -> tuple[dict, dict[str, pd.DataFrame]]:
+    """Read one run directory into (runs row, {frame name: rows})."""
+    row: dict[str, Any] = dict.fromkeys(RUNS_COLUMNS)
+    row.update(_identity(run_dir, root))
+    row.update(complete=False, has_eval=False)
+
+    config_path = run_dir / "config.yaml"
+    if config_path.exists():
+        try:
+            config = yaml.safe_load(config_path.read_text(encoding="utf-8")) or {}
+            for key, dotted in [
+                ("scenario", "scenario.name"),
+                ("body", "body.name"),
+                ("obs", "obs"),
+                ("motion", "motion.name"),
+            ]:
+                value = _get(config, dotted)
+                if isinstance(value, dict):
+                    value = value.get("name")
+                if value is not None:
+                    row[key] = str(value)
+            if _get(config, "noise.sigma") is not None:
+                row["sigma"] = _float(_get(config, "noise.sigma"))
+            if _get(config, "seed") is not None:
+                row["seed"] = int(_get(config, "seed"))
+        except (yaml.YAMLError, TypeError, ValueError) as exc:
+            warnings.append(f"{row['path']}: unreadable config.yaml ({exc})")
+
+    summary_path = run_dir / "summary.json"
+    if not summary_path.exists():
+        row["status"] = "incomplete: no summary.json"
+        return row, {}
+    try:
+        summary = _read_json(summary_path)
+    except (OSError, ValueError) as exc:
+        row["status"] = f"failed: unreadable summary.json ({exc})"
+        return row, {}
+
+    for key in ("scenario", "body", "obs", "motion", "git_commit", "machine"):
+        if summary.get(key) is not None:
+            row[key] = str(summary[key])
+    if summary.get("sigma") is not None:
+        row["sigma"] = _float(summary["sigma"])
+    if summary.get("seed") is not None:
+        row["seed"] = int(summary["seed"])
+    row["episodes_total"] = _float(summary.get("episodes"))
+    for key in ("timesteps", "success_rate", "final_linking_mean", "wall_time_s"):
+        row[key] = _float(summary.get(key))
+
+    frames: dict[str, pd.DataFrame] = {}
+    try:
+        frames["episodes"] = _read_csv(run_dir / "episodes.csv", EPISODE_COLUMNS)
+        if (run_dir / "online_eval.csv").exists():
+            frames["online_eval"] = _read_csv(run_dir / "online_eval.csv", ONLINE_COLUMNS)
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        row["status"] = f"failed: {exc}"
+        return row, {}
+    row["complete"] = True
+    row["status"] = "complete"
+
+    eval_dir = run_dir / "eval"
+    if eval_dir.is_dir():
+        row["has_eval"] = True
+        row["eval_dir"] = str(eval_dir)
+        for name, fname, cols in [
+            ("success", "success.csv", SUCCESS_COLUMNS),
+            ("noise", "noise.csv", NOISE_COLUMNS),
+        ]:
+            if (eval_dir / fname).exists():
+                try:
+                    frames[name] = _read_csv(eval_dir / fname, cols)
+                except (OSError, ValueError, pd.errors.ParserError) as exc:
+                    warnings.append(f"{row['path']}: unreadable eval/{fname} ({exc})")
+        if (eval_dir / "meta.json").exists():
+            try:
+                meta = _read_json(eval_dir / "meta.json")
+                row["eval_command"] = meta.get("command")
+                row["eval_git_commit"] = meta.get("git_commit")
+                row["eval_machine"] = meta.get("machine")
+                row["eval_wall_time_s"] = _float(meta.get("wall_time_s"))
+            except (OSError, ValueError) as exc:
+                warnings.append(f"{row['path']}: unreadable eval/meta.json ({exc})")
+    return row, frames
+
+
+def _with_run_columns(parts: list[tuple[dict, pd.DataFrame]], columns: Sequence[str]) -> pd.DataFrame:
+    """Concatenate per-run frames with the run identity columns in front."""
+    frames = []
+    for row, frame in parts:
+        frame = frame.copy()
+        if "sigma" in frame.columns:
+            frame = frame.rename(columns={"sigma": "eval_sigma"})
+        for key in reversed(RUN_COLUMNS):
+            frame.insert(0, key, row[key])
+        frames.append(frame)
+    cols = [*RUN_COLUMNS, *columns]
+    if not frames:
+        return pd.DataFrame({c: pd.Series(dtype=float) for c in cols})
+    return pd.concat(frames, ignore_index=True)
+
+
+def find_run_dirs(runs_root: Path) -> list[Path]:
+    """All ``seed=<n>`` run directories under ``runs_root/<experiment>/<name>/``."""
+    return sorted(p for p in runs_root.glob("*/*/seed=*") if p.is_dir())
+
+
+def collect(runs_root: str | Path, experiment: str | None = None) -> Collection:
+    """Read every run under ``runs_root`` (optionally only one experiment) into a Collection."""
+    root = Path(runs_root)
+    warnings: list[str] = []
+    rows: list[dict] = []
+    parts: dict[str, list[tuple[dict, pd.DataFrame]]] = {
+        "episodes": [],
+        "online_eval": [],
+        "success": [],
+        "noise": [],
+    }
+    for run_dir in find_run_dirs(root):
+        if experiment is not None and run_dir.relative_to(root).parts[0] != experiment:
+            continue
+        row, frames = _read_run(run_dir, root, warnings)
+        rows.append(row)
+        for name, frame in frames.items():
+            parts[name].append((row, frame))
+
+    runs = pd.DataFrame(rows, columns=RUNS_COLUMNS)
+    runs["complete"] = runs["complete"].astype(bool)
+    runs["has_eval"] = runs["has_eval"].astype(bool)
+    noise = _with_run_columns(parts["noise"], ["eval_sigma", *NOISE_COLUMNS[1:]])
+    noise = noise.rename(columns={"sigma": "train_sigma", "eval_sigma": "sigma"})
+    return Collection(
+        root=root,
+        runs=runs,
+        episodes=_with_run_columns(parts["episodes"], EPISODE_COLUMNS),
+        online_eval=_with_run_columns(parts["online_eval"], ONLINE_COLUMNS),
+        success=_with_run_columns(parts["success"], SUCCESS_COLUMNS),
+        noise=noise,
+        warnings=warnings,
+    )
+
+
+def run_label(scenario: str, body: str, obs: str, sigma: float, seed: int) -> str:
+    """Directory-style name of a run, e.g. ``upright-standard-wl-sigma0.0/seed=0``."""
+    return f"{scenario}-{body}-{obs}-sigma{sigma_key(sigma)}/seed={seed}"
+
+
+def sigma_key(sigma: float) -> str:
+    """Canonical text of a noise level as used in directory names and JSON keys (``0.0``)."""
+    return str(round(float(sigma), 6))
+
+
+def missing_runs(
+    collection: Collection,
+    expected_obs: Iterable[str],
+    expected_seeds: Iterable[int],
+    scenario: str = "upright",
+    body: str = "standard",
+    sigma: float = 0.0,
+) -> list[str]:
+    """Expected (obs, seed) runs without a complete run directory, one line each.
+
+    Each entry starts with the run label (``upright-standard-w-sigma0.0/seed=2``) followed by
+    why it is missing: no directory at all, or the status of the incomplete directory.
+    """
+    runs = collection.runs
+    out = []
+    for obs in expected_obs:
+        for seed in expected_seeds:
+            match = runs[
+                (runs["scenario"] == scenario)
+                & (runs["body"] == body)
+                & (runs["obs"] == obs)
+                & np.isclose(runs["sigma"].astype(float), sigma)
+                & (runs["seed"] == seed)
+            ]
+            label = run_label(scenario, body, obs, sigma, seed)
+            if match.empty:
+                out.append(f"{label}: missing (no run directory)")
+            elif not match["complete"].any():
+                reasons = "; ".join(f"{r.path}: {r.status}" for r in match.itertuples())
+                out.append(f"{label}: {reasons}")
+    return out
+
+
+def failed_runs(collection: Collection) -> list[str]:
+    """Every run directory that is not complete, with its status."""
+    bad = collection.runs[~collection.runs["complete"]]
+    return [f"{r.path}: {r.status}" for r in bad.itertuples()]
+
+
+def primary_eval_dir(collection: Collection) -> Path | None:
+    """The evaluation directory used for single-run figures (Fig. 4, Fig. 7).
+
+    Preference: complete upright/standard/W+L/σ=0 run with eval/, lowest seed; otherwise the first
+    complete run with eval/ in path order.
+    """
+    runs = collection.complete_runs
+    runs = runs[runs["has_eval"]]
+    if runs.empty:
+        return None
+    score = (
+        (runs["obs"] != "wl").astype(int) * 8
+        + (runs["scenario"] != "upright").astype(int) * 4
+        + (runs["body"] != "standard").astype(int) * 2
+        + (~np.isclose(runs["sigma"].astype(float), 0.0)).astype(int)
+    )
+    best = runs.assign(_score=score.to_numpy()).sort_values(["_score", "seed", "path"]).iloc[0]
+    return collection.root / best["path"] / "eval"
+
+
+def load_matrices(eval_dir: Path) -> dict[str, np.ndarray] | None:
+    """Arrays of ``eval/matrices.npz`` (W_U, L_U, Γ at first/final step), or None if absent."""
+    path = eval_dir / "matrices.npz"
+    if not path.exists():
+        return None
+    with np.load(path) as data:
+        return {k: np.asarray(data[k]) for k in data.files}
+
+
+def load_holds(eval_dir: Path) -> dict[str, dict] | None:
+    """Contents of ``eval/holds.json`` ({condition: {linking, image}}), or None if absent."""
+    path = eval_dir / "holds.json"
+    if not path.exists():
+        return None
+    return _read_json(path)

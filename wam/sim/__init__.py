@@ -1,0 +1,1 @@
+"""MuJoCo simulation: Baxter, parametric humanoids, scene assembly, joint controller."""

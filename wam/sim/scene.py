@@ -1,0 +1,215 @@
+"""Scene assembly: Baxter + a parametric humanoid softly welded to a moving anchor.
+
+The humanoid is a free, gravity-compensated (floating) body held by a soft weld to a mocap
+anchor, so the arms can push it a little while it bobs with the waves. ``Scene`` owns the MuJoCo
+model and data and exposes what the environment needs: reset the placement, run the joint
+controller, read the skeleton curves. It knows nothing of reinforcement learning.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wam.sim.baxter import ARM_JOINTS, BAXTER_XML, CURVE_SITES, VELOCITY_LIMITS
+from wam.sim.controller import ControllerParams, JointController, SettleReport
+from wam.sim.humanoid import (
+    CURVE_NAMES,
+    CURVE_SEGMENTS,
+    HumanoidParams,
+    add_humanoid,
+    skeleton_curves,
+)
+from wam.sim.motion import AnchorMotion, MotionParams
+
+SCENARIOS = ("upright", "horizontal")
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where the humanoid's shoulder centre sits, in the world frame (robot base on the floor).
+
+    ``x``/``y`` are the centre of the randomisation square of side ``square``; ``z`` the height
+    of the shoulder centre (upright) or of the body axis (horizontal).
+    """
+
+    x: float = 0.55
+    y: float = 0.0
+    z: float = 1.20
+    square: float = 0.40
+
+
+DEFAULT_PLACEMENTS = {
+    "upright": Placement(x=0.55, y=0.0, z=1.20),
+    "horizontal": Placement(x=0.62, y=0.0, z=0.80),
+}
+
+
+def _humanoid_base_quat(scenario: str) -> np.ndarray:
+    """Upright: the humanoid faces +x (back to the robot). Horizontal: lying face up across the
+    robot, head towards the robot's right (-y), so the right arm meets the upper body."""
+    if scenario == "upright":
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    return _lying_quat()
+
+
+def _lying_quat() -> np.ndarray:
+    """Rotation taking body x (chest) → world +z, body z (head) → world −y, hence body y
+    (the humanoid's left) → world −x, towards the robot."""
+    rot = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rot.flatten())
+    return quat
+
+
+class Scene:
+    """A compiled Baxter + humanoid scene with its controller.
+
+    Args:
+        humanoid: body dimensions.
+        scenario: ``upright`` or ``horizontal``.
+        motion: anchor motion parameters.
+        controller: low-level joint controller parameters.
+        placement: centre and size of the placement square (defaults per scenario).
+        weld_solref: MuJoCo ``solref`` of the anchor weld (time constant, damping ratio): how
+            softly the humanoid is held.
+    """
+
+    def __init__(
+        self,
+        humanoid: HumanoidParams,
+        scenario: str = "upright",
+        motion: MotionParams | None = None,
+        controller: ControllerParams | None = None,
+        placement: Placement | None = None,
+        weld_solref: tuple[float, float] = (0.08, 1.0),
+    ) -> None:
+        if scenario not in SCENARIOS:
+            raise ValueError(f"scenario={scenario!r} is not known; allowed: {', '.join(SCENARIOS)}")
+        humanoid.validate()
+        self.humanoid = humanoid
+        self.scenario = scenario
+        self.motion_params = motion or MotionParams()
+        self.motion_params.validate()
+        self.placement = placement or DEFAULT_PLACEMENTS[scenario]
+        self.model = self._compile(humanoid, weld_solref)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.qpos_idx = np.array([m.jnt_qposadr[m.joint(j).id] for j in ARM_JOINTS])
+        self.qvel_idx = np.array([m.jnt_dofadr[m.joint(j).id] for j in ARM_JOINTS])
+        self.act_idx = np.array([m.actuator(j).id for j in ARM_JOINTS])
+        self.lower = m.jnt_range[[m.joint(j).id for j in ARM_JOINTS], 0].copy()
+        self.upper = m.jnt_range[[m.joint(j).id for j in ARM_JOINTS], 1].copy()
+        self.robot_site_ids = {
+            side: np.array([m.site(s).id for s in names]) for side, names in CURVE_SITES.items()
+        }
+        self.humanoid_body = m.body("humanoid").id
+        self.anchor_mocap = m.body_mocapid[m.body("anchor").id]
+        free = m.joint("humanoid_free")
+        self.h_qpos, self.h_qvel = m.jnt_qposadr[free.id], m.jnt_dofadr[free.id]
+        curves = skeleton_curves(humanoid)
+        self.body_curves = np.stack([curves[name] for name in CURVE_NAMES])
+        self.robot_geoms = self._geoms_of_prefixes(("right_", "left_"))
+        self.humanoid_geoms = self._geoms_of_prefixes(("humanoid_",))
+        self.controller = JointController(
+            m, self.data, self.qpos_idx, self.qvel_idx, self.act_idx,
+            self.lower, self.upper, VELOCITY_LIMITS, controller or ControllerParams(),
+            on_substep=self._drive_anchor,
+        )
+        self.anchor_motion: AnchorMotion | None = None
+
+    def _compile(self, humanoid: HumanoidParams, weld_solref: tuple[float, float]) -> mujoco.MjModel:
+        spec = mujoco.MjSpec.from_file(str(BAXTER_XML))
+        for key in list(spec.keys):
+            spec.delete(key)
+        anchor = spec.worldbody.add_body(name="anchor", mocap=True)
+        anchor.add_site(name="anchor_site", size=[0.02, 0, 0], rgba=[0.2, 0.8, 0.9, 0.4], group=4)
+        add_humanoid(spec, humanoid)
+        weld = spec.add_equality(name="anchor_weld", type=mujoco.mjtEq.mjEQ_WELD,
+                                 name1="anchor", name2="humanoid")
+        weld.objtype = mujoco.mjtObj.mjOBJ_BODY
+        weld.solref = list(weld_solref)
+        weld.data[:11] = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1]
+        return spec.compile()
+
+    def _geoms_of_prefixes(self, prefixes: tuple[str, ...]) -> np.ndarray:
+        names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_GEOM, i) or ""
+                 for i in range(self.model.ngeom)]
+        return np.array([i for i, n in enumerate(names) if n.startswith(prefixes)], dtype=int)
+
+    # --- episode set-up -------------------------------------------------------------------
+    def reset(self, arm_qpos: np.ndarray, offset_xy: np.ndarray, phase: float) -> None:
+        """Put the arms at ``arm_qpos`` (at rest) and the humanoid at the square's centre plus
+        ``offset_xy`` with wave phase ``phase``; zero time and velocities."""
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        p = self.placement
+        base = np.array([p.x + offset_xy[0], p.y + offset_xy[1], p.z])
+        self.anchor_motion = AnchorMotion(self.motion_params, base,
+                                          _humanoid_base_quat(self.scenario), phase)
+        d.qpos[self.qpos_idx] = arm_qpos
+        d.ctrl[self.act_idx] = arm_qpos
+        pos = self.anchor_motion.position(0.0)
+        d.qpos[self.h_qpos:self.h_qpos + 3] = pos
+        d.qpos[self.h_qpos + 3:self.h_qpos + 7] = self.anchor_motion.quat
+        d.mocap_pos[self.anchor_mocap] = pos
+        d.mocap_quat[self.anchor_mocap] = self.anchor_motion.quat
+        mujoco.mj_forward(m, d)
+
+    def _drive_anchor(self) -> None:
+        """Move the mocap anchor to where the waves put it now."""
+        assert self.anchor_motion is not None
+        self.data.mocap_pos[self.anchor_mocap] = self.anchor_motion.position(self.data.time)
+
+    # --- stepping and reading -------------------------------------------------------------
+    def move_arms(self, target: np.ndarray) -> SettleReport:
+        """Run the joint controller towards ``target`` (clipped to the joint ranges)."""
+        return self.controller.move_to(target)
+
+    def arm_qpos(self) -> np.ndarray:
+        """The 14 arm joint angles, right s0..w2 then left s0..w2."""
+        return self.data.qpos[self.qpos_idx].copy()
+
+    def robot_curves(self) -> dict[str, np.ndarray]:
+        """Robot skeleton curves ``r_r``, ``r_l``: 8 frame origins each, ``(8, 3)``."""
+        return {
+            "r_r": self.data.site_xpos[self.robot_site_ids["right"]].copy(),
+            "r_l": self.data.site_xpos[self.robot_site_ids["left"]].copy(),
+        }
+
+    def humanoid_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """World position and rotation matrix of the humanoid body frame."""
+        b = self.humanoid_body
+        return self.data.xpos[b].copy(), self.data.xmat[b].reshape(3, 3).copy()
+
+    def humanoid_curves(self) -> dict[str, np.ndarray]:
+        """Humanoid skeleton curves in the world, ``(11, 3)`` each, keyed by curve name."""
+        pos, rot = self.humanoid_pose()
+        world = self.body_curves @ rot.T + pos
+        return dict(zip(CURVE_NAMES, world, strict=True))
+
+    def contact_summary(self) -> dict[str, float]:
+        """Number of robot–humanoid contacts and their total normal force (N)."""
+        d = self.data
+        n, total = 0, 0.0
+        force = np.zeros(6)
+        robot, human = set(self.robot_geoms.tolist()), set(self.humanoid_geoms.tolist())
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = int(c.geom1), int(c.geom2)
+            if (g1 in robot and g2 in human) or (g2 in robot and g1 in human):
+                mujoco.mj_contactForce(self.model, d, i, force)
+                n += 1
+                total += abs(force[0])
+        return {"contacts": float(n), "contact_force": total}
+
+    def is_finite(self) -> bool:
+        """False when the simulation has blown up (NaN/Inf or absurd velocities)."""
+        d = self.data
+        return bool(np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
+                    and np.abs(d.qvel).max(initial=0.0) < 1e3)
+
+
+__all__ = ["Scene", "Placement", "SCENARIOS", "DEFAULT_PLACEMENTS", "CURVE_SEGMENTS"]
