@@ -121,9 +121,7 @@ def parse_holds(experiments: str) -> dict[str, list[float]]:
 
 def split_band(points: list[tuple[float, float]]) -> tuple[list[float], list[float], list[float]]:
     """Split a closed CI polygon into (x, lower, upper): lower edge forward, upper backwards."""
-    turn = next(
-        (i for i in range(1, len(points)) if points[i][0] <= points[i - 1][0]), len(points)
-    )
+    turn = next((i for i in range(1, len(points)) if points[i][0] <= points[i - 1][0]), len(points))
     lower = points[:turn]
     upper = points[turn:][::-1]
     if [p[0] for p in lower] != [p[0] for p in upper]:
@@ -132,7 +130,9 @@ def split_band(points: list[tuple[float, float]]) -> tuple[list[float], list[flo
 
 
 def _area_blocks(tex: str) -> list[tuple[str, list[tuple[float, float]]]]:
-    pat = re.compile(r"\\addplot\[area legend[^\]]*fill=(\w+)[^\]]*\]\s*table.*?\{(.*?)\}--cycle;", re.S)
+    pat = re.compile(
+        r"\\addplot\[area legend[^\]]*fill=(\w+)[^\]]*\]\s*table.*?\{(.*?)\}--cycle;", re.S
+    )
     return [(m.group(1), _rows(m.group(2))) for m in pat.finditer(tex)]
 
 

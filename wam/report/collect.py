@@ -135,7 +135,9 @@ def _identity(run_dir: Path, root: Path) -> dict[str, Any]:
     }
 
 
-def _read_run(run_dir: Path, root: Path, warnings: list[str]) -> tuple[dict, dict[str, pd.DataFrame]]:
+def _read_run(
+    run_dir: Path, root: Path, warnings: list[str]
+) -> tuple[dict, dict[str, pd.DataFrame]]:
     """Read one run directory into (runs row, {frame name: rows})."""
     row: dict[str, Any] = dict.fromkeys(RUNS_COLUMNS)
     row.update(_identity(run_dir, root))
@@ -220,7 +222,9 @@ def _read_run(run_dir: Path, root: Path, warnings: list[str]) -> tuple[dict, dic
     return row, frames
 
 
-def _with_run_columns(parts: list[tuple[dict, pd.DataFrame]], columns: Sequence[str]) -> pd.DataFrame:
+def _with_run_columns(
+    parts: list[tuple[dict, pd.DataFrame]], columns: Sequence[str]
+) -> pd.DataFrame:
     """Concatenate per-run frames with the run identity columns in front."""
     frames = []
     for row, frame in parts:

@@ -17,7 +17,9 @@ import matplotlib.image as mpimg
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import FuncFormatter
 
 from .paper import PaperReference
 from .tables import (
@@ -71,17 +73,19 @@ def fig6a_reward(episodes: pd.DataFrame) -> Figure:
     if curves.empty:
         raise ValueError("fig6a_reward: no episode data")
     with _style():
-        fig = Figure(figsize=(COLUMN_WIDTH_IN, 2.3), layout="constrained")
+        fig = Figure(figsize=(COLUMN_WIDTH_IN, 2.7), layout="constrained")
         ax = fig.add_subplot()
         for i, (obs, c) in enumerate(curves.groupby("obs", sort=False)):
             color = _obs_color(obs, i)
             n = int(c["n_seeds"].max())
             ax.fill_between(c["episode"], c["lower"], c["upper"], color=color, alpha=0.2, lw=0)
-            ax.plot(c["episode"], c["mean"], color=color, label=f"{OBS_LABELS.get(obs, obs)} (n={n})")
+            ax.plot(
+                c["episode"], c["mean"], color=color, label=f"{OBS_LABELS.get(obs, obs)} (n={n})"
+            )
         handles, labels = ax.get_legend_handles_labels()
         handles.append(Patch(facecolor="0.6", alpha=0.4, lw=0))
         labels.append("band: ±1 s.d. over seeds")
-        ax.legend(handles, labels, loc="lower right", ncols=2)
+        fig.legend(handles, labels, loc="outside lower center", ncols=2)
         ax.set_xlabel("Episode")
         ax.set_ylabel("Reward mean $r$ per step")
         ax.set_title(f"(a) Training reward ({SMOOTH_WINDOW}-point centred rolling mean)")
@@ -96,23 +100,36 @@ def fig6b_online_eval(online_eval: pd.DataFrame, paper: PaperReference) -> Figur
         raise ValueError("fig6b_online_eval: no online evaluation data")
     ref = paper["online_eval"]
     with _style():
-        fig = Figure(figsize=(COLUMN_WIDTH_IN, 2.3), layout="constrained")
+        fig = Figure(figsize=(COLUMN_WIDTH_IN, 2.7), layout="constrained")
         ax = fig.add_subplot()
-        ax.fill_between(ref["band_episodes"], ref["band_lower"], ref["band_upper"], color="0.5",
-                        alpha=0.15, lw=0, label="paper W+L 95 % CI")
+        ax.fill_between(
+            ref["band_episodes"],
+            ref["band_lower"],
+            ref["band_upper"],
+            color="0.5",
+            alpha=0.15,
+            lw=0,
+            label="paper W+L 95 % CI",
+        )
         ax.plot(ref["episodes"], ref["linking"], color="0.15", ls="--", lw=0.8, label="paper W+L")
         for i, (obs, c) in enumerate(curves.groupby("obs", sort=False)):
             color = _obs_color(obs, i)
             n = int(c["n"].max())
-            ax.fill_between(c["episode"], c["lower"], c["upper"], color=color, alpha=0.25, lw=0)
-            ax.plot(c["episode"], c["mean"], color=color, label=f"{OBS_LABELS.get(obs, obs)} (n={n})")
-        ax.axhline(SUCCESS_THRESHOLD, color="0.4", ls=":", lw=0.7,
-                   label=r"$\Gamma_{\mathrm{ref}} = 1.5$")
+            ax.fill_between(c["episode"], c["lower"], c["upper"], color=color, alpha=0.18, lw=0)
+            ax.plot(
+                c["episode"], c["mean"], color=color, label=f"{OBS_LABELS.get(obs, obs)} (n={n})"
+            )
+        ax.axhline(
+            SUCCESS_THRESHOLD, color="0.4", ls=":", lw=0.7, label=r"$\Gamma_{\mathrm{ref}} = 1.5$"
+        )
         handles, labels = ax.get_legend_handles_labels()
-        handles.append(Patch(facecolor="0.6", alpha=0.4, lw=0))
-        labels.append("band: 95 % t-CI over seeds")
-        ax.legend(handles, labels, loc="lower right", ncols=2)
+        # Ours first, then the paper, the threshold and the band explanation.
+        order = [*range(2, len(labels) - 1), 1, 0, len(labels) - 1]
+        handles = [handles[i] for i in order] + [Patch(facecolor="0.6", alpha=0.4, lw=0)]
+        labels = [labels[i] for i in order] + ["band: 95 % t-CI over seeds"]
+        fig.legend(handles, labels, loc="outside lower center", ncols=2)
         ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
         ax.set_xlabel("Episode (log scale)")
         ax.set_ylabel(f"{GAMMA} after 10 steps")
         ax.set_title("(b) Online evaluation (deterministic policy)")
@@ -138,40 +155,65 @@ def fig8_noise(noise: pd.DataFrame, paper: PaperReference) -> Figure:
     if curves.empty:
         raise ValueError("fig8_noise: no noise evaluation data")
     ours = {
-        float(s): {"steps": c["step"].to_numpy(), "linking": c["mean"].to_numpy(),
-                   "lower": c["lower"].to_numpy(), "upper": c["upper"].to_numpy()}
+        float(s): {
+            "steps": c["step"].to_numpy(),
+            "linking": c["mean"].to_numpy(),
+            "lower": c["lower"].to_numpy(),
+            "upper": c["upper"].to_numpy(),
+        }
         for s, c in curves.sort_values("step").groupby("sigma")
     }
     theirs = {float(s): v for s, v in paper["noise"].items()}
     n = int(curves["n"].min())
     with _style():
-        fig = Figure(figsize=(COLUMN_WIDTH_IN, 2.0), layout="constrained")
+        fig = Figure(figsize=(COLUMN_WIDTH_IN, 2.5), layout="constrained")
         ax1, ax2 = fig.subplots(1, 2, sharey=True)
-        _noise_panel(ax1, ours, f"(a) this reproduction (n={n}/σ)")
+        _noise_panel(ax1, ours, f"(a) this reproduction ({n} episodes/σ)")
         _noise_panel(ax2, theirs, "(b) paper Fig. 8")
         ax1.set_ylabel(f"{GAMMA}")
         ax2.tick_params(labelleft=True)
-        ax1.legend(title="σ (m)", loc="lower right", ncols=2, title_fontsize=6)
-        ax2.legend(
-            [Patch(facecolor="0.6", alpha=0.4, lw=0)], ["band: 95 % CI"], loc="lower right"
-        )
+        sigmas = sorted(set(ours) | set(theirs))
+        handles = [
+            Line2D([], [], color=_sigma_color(s, i), marker="o", ms=1.8)
+            for i, s in enumerate(sigmas)
+        ]
+        labels = [f"σ = {s:g} m" for s in sigmas]
+        handles.append(Patch(facecolor="0.6", alpha=0.4, lw=0))
+        labels.append("band: 95 % CI")
+        fig.legend(handles, labels, loc="outside lower center", ncols=3)
         ax1.set_ylim(0, 2.6)
     return fig
 
 
 def fig4_heatmaps(matrices: Mapping[str, np.ndarray]) -> Figure:
-    """Fig. 4: W_U (20×14) and L_U (38×3) at the first and final step, shared colour scale per row."""
+    """Fig. 4: W_U (20×14) and L_U (38×3) at the first and final step; colour scale per row."""
     for key in ("writhe_first", "writhe_final", "laplacian_first", "laplacian_final"):
         if key not in matrices:
             raise ValueError(f"fig4_heatmaps: matrices lack {key!r}")
-    gamma = {k: float(np.asarray(matrices[f"linking_{k}"])) if f"linking_{k}" in matrices else None
-             for k in ("first", "final")}
+    gamma = {
+        k: float(np.asarray(matrices[f"linking_{k}"])) if f"linking_{k}" in matrices else None
+        for k in ("first", "final")
+    }
     with _style():
         fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
         axes = fig.subplots(2, 2, height_ratios=[1, 1.3])
         rows = [
-            ("writhe", r"$W_{\mathrm{U}}$", "robot segment", "human segment", r"$W_{i,j}$", "RdBu_r"),
-            ("laplacian", r"$L_{\mathrm{U}}$", "coordinate", "graph vertex", r"$\delta_i$", "PuOr_r"),
+            (
+                "writhe",
+                r"$W_{\mathrm{U}}$",
+                "robot segment",
+                "human segment",
+                r"$W_{i,j}$",
+                "RdBu_r",
+            ),
+            (
+                "laplacian",
+                r"$L_{\mathrm{U}}$",
+                "coordinate",
+                "graph vertex",
+                r"$\delta_i$",
+                "PuOr_r",
+            ),
         ]
         for r, (name, sym, xlab, ylab, cbar_label, cmap) in enumerate(rows):
             first = np.asarray(matrices[f"{name}_first"], dtype=float)
@@ -208,8 +250,7 @@ def fig7_holds(holds_json: Mapping[str, Mapping], eval_dir: str | Path) -> Figur
             if image.is_file():
                 ax.imshow(mpimg.imread(image))
             else:
-                ax.text(0.5, 0.5, "image missing", ha="center", va="center",
-                        transform=ax.transAxes)
+                ax.text(0.5, 0.5, "image missing", ha="center", va="center", transform=ax.transAxes)
             link = entry.get("linking")
             caption = f"{cond}, {GAMMA} = {link:.2f}" if link is not None else cond
             ax.set_xlabel(caption, fontsize=7)

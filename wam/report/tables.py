@@ -42,7 +42,9 @@ def smooth(values: Sequence[float] | np.ndarray, window: int = SMOOTH_WINDOW) ->
     return series.rolling(window, center=True, min_periods=1).mean().to_numpy()
 
 
-def t_interval(values: Sequence[float] | np.ndarray, level: float = CI_LEVEL) -> tuple[float, float]:
+def t_interval(
+    values: Sequence[float] | np.ndarray, level: float = CI_LEVEL
+) -> tuple[float, float]:
     """Student-t confidence interval of the mean; (nan, nan) with fewer than two values."""
     x = np.asarray(values, dtype=float)
     x = x[np.isfinite(x)]
@@ -84,7 +86,11 @@ def reward_curves(episodes: pd.DataFrame, window: int = SMOOTH_WINDOW) -> pd.Dat
         run = run.sort_values("episode")
         parts.append(
             pd.DataFrame(
-                {"obs": obs, "episode": run["episode"].to_numpy(), "smoothed": smooth(run["reward_mean"], window)}
+                {
+                    "obs": obs,
+                    "episode": run["episode"].to_numpy(),
+                    "smoothed": smooth(run["reward_mean"], window),
+                }
             )
         )
     data = pd.concat(parts, ignore_index=True)
@@ -122,8 +128,13 @@ def online_curves(online_eval: pd.DataFrame) -> pd.DataFrame:
     Columns: obs, episode, mean, sd, lower, upper, n (number of seeds).
     """
     if online_eval.empty:
-        return _ci_frame(pd.DataFrame(columns=["obs", "episode", "linking"]), ["obs", "episode"], "linking")
-    return _ci_frame(online_eval, ["obs", "episode"], "linking")
+        return _ci_frame(
+            pd.DataFrame(columns=["obs", "episode", "linking"]), ["obs", "episode"], "linking"
+        )
+    out = _ci_frame(online_eval, ["obs", "episode"], "linking")
+    order = {o: i for i, o in enumerate(_obs_sorted(out["obs"]))}
+    out = out.sort_values(["obs", "episode"], key=lambda c: c.map(order) if c.name == "obs" else c)
+    return out.reset_index(drop=True)
 
 
 def noise_curves(noise: pd.DataFrame) -> pd.DataFrame:
@@ -132,7 +143,9 @@ def noise_curves(noise: pd.DataFrame) -> pd.DataFrame:
     Columns: sigma, step, mean, sd, lower, upper, n (number of episodes).
     """
     if noise.empty:
-        return _ci_frame(pd.DataFrame(columns=["sigma", "step", "linking"]), ["sigma", "step"], "linking")
+        return _ci_frame(
+            pd.DataFrame(columns=["sigma", "step", "linking"]), ["sigma", "step"], "linking"
+        )
     frame = noise.assign(sigma=noise["sigma"].astype(float).round(6))
     return _ci_frame(frame, ["sigma", "step"], "linking")
 
@@ -148,12 +161,12 @@ def success_table(success: pd.DataFrame, paper: PaperReference | None = None) ->
     if success.empty:
         return pd.DataFrame(columns=cols)
     keys = ["path", "condition", "batch"] if "path" in success.columns else ["condition", "batch"]
-    per_batch = (
-        success.groupby(keys)["success"].agg(rate="mean", n="count").reset_index()
-    )
+    per_batch = success.groupby(keys)["success"].agg(rate="mean", n="count").reset_index()
     rows = []
     present = list(dict.fromkeys(per_batch["condition"]))
-    order = [c for c in CONDITIONS if c in present] + sorted(c for c in present if c not in CONDITIONS)
+    order = [c for c in CONDITIONS if c in present] + sorted(
+        c for c in present if c not in CONDITIONS
+    )
     for cond in order:
         group = per_batch[per_batch["condition"] == cond]
         rates = group["rate"].to_numpy(dtype=float) * 100.0
@@ -165,7 +178,9 @@ def success_table(success: pd.DataFrame, paper: PaperReference | None = None) ->
                 "std": float(rates.std(ddof=0)),
                 "n_batches": int(rates.size),
                 "n_episodes": int(group["n"].sum()),
-                "paper_mean": ref.get("mean", math.nan) if ref.get("mean") is not None else math.nan,
+                "paper_mean": ref.get("mean", math.nan)
+                if ref.get("mean") is not None
+                else math.nan,
                 "paper_std": ref.get("std", math.nan) if ref.get("std") is not None else math.nan,
             }
         )

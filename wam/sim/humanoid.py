@@ -34,7 +34,7 @@ class HumanoidParams:
     upper_arm_length: float = 0.30
     forearm_length: float = 0.27
     arm_radius: float = 0.045
-    arm_abduction: float = 0.70
+    arm_abduction: float = 1.25
     mass: float = 70.0
 
     @property
@@ -111,8 +111,10 @@ def _elbow(p: HumanoidParams, side: float) -> np.ndarray:
 
 
 def _wrist(p: HumanoidParams, side: float) -> np.ndarray:
-    """Wrist position: the forearm hangs down and a little forward from the elbow."""
-    direction = np.array([0.45, 0.0, -0.89])
+    """Wrist position: the forearm continues the upper arm, bent a little forward."""
+    a = p.arm_abduction
+    upper = np.array([0.0, side * math.sin(a), -math.cos(a)])
+    direction = 0.8 * upper + np.array([0.45, 0.0, -0.2])
     return _elbow(p, side) + p.forearm_length * direction / np.linalg.norm(direction)
 
 
@@ -168,9 +170,14 @@ def add_humanoid(spec: mujoco.MjSpec, p: HumanoidParams, name: str = "humanoid")
         volumes.append(g)
 
     chest_top = -0.04
+    r_side = p.torso_depth / 2
+    inner = p.torso_width / 2 - r_side
     geom("torso", box, rgba_suit,
-         size=[p.torso_depth / 2, p.torso_width / 2, (L + chest_top) / 2],
+         size=[r_side, max(inner, 0.01), (L + chest_top) / 2],
          pos=[0.0, 0.0, (chest_top - L) / 2])
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        geom(f"{side}_flank", capsule, rgba_suit, size=[r_side, 0, 0],
+             fromto=[0, sign * inner, chest_top - r_side, 0, sign * inner, -L + r_side])
     half_sw = p.shoulder_width / 2
     geom("shoulders", capsule, rgba_suit, size=[0.06, 0, 0],
          fromto=[0, -half_sw + 0.03, -0.03, 0, half_sw - 0.03, -0.03])

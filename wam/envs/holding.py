@@ -1,0 +1,253 @@
+"""Gymnasium environment: Baxter learns to hold a humanoid with both arms (the paper's task).
+
+Action: ``a ∈ [-1, 1]^14``, a change of desired joint angles, scaled by ``action_scale``
+(radians per unit action); the target ``J + scale·a`` is clipped to the joint ranges and handed
+to the compliant joint controller for at most 2 s of simulated time.
+
+Observation (a Dict, by ``obs`` mode): ``wl`` → writhe + laplacian, ``w`` → writhe,
+``pos`` → positions (the same landmark points as the Laplacian graph, world frame, metres).
+Perception noise ``noise_sigma`` (metres) perturbs every humanoid skeleton point before the
+observation is computed; reward, success and ``info`` always use the true geometry.
+
+Episodes last ``max_steps`` steps and then end with ``terminated=True``: the task is defined
+as a fixed-horizon hold and the observation carries no clock, so bootstrapping a value beyond
+the last step would credit the policy for steps that never happen. A simulation instability
+also ends the episode (``terminated=True``, ``info["unstable"] = True``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from wam.envs import representation
+from wam.envs.reward import RewardParams, reward
+from wam.sim.baxter import POSES
+from wam.sim.controller import ControllerParams
+from wam.sim.humanoid import HumanoidParams, make_params
+from wam.sim.motion import MotionParams
+from wam.sim.scene import DEFAULT_PLACEMENTS, Placement, Scene
+
+OBS_MODES = {"wl": ("writhe", "laplacian"), "w": ("writhe",), "pos": ("positions",)}
+SHAPES = {
+    "upright": {"writhe": (20, 14), "points": (38, 3)},
+    "horizontal": {"writhe": (15, 14), "points": (49, 3)},
+}
+
+
+def _as_body(body: str | HumanoidParams | dict[str, Any]) -> HumanoidParams:
+    if isinstance(body, HumanoidParams):
+        body.validate()
+        return body
+    if isinstance(body, str):
+        return make_params(body)
+    overrides = dict(body)
+    return make_params(overrides.pop("name", "standard"), **overrides)
+
+
+def _as_motion(motion: str | MotionParams | dict[str, Any]) -> MotionParams:
+    if isinstance(motion, MotionParams):
+        return motion
+    if isinstance(motion, str):
+        return MotionParams(name=motion)
+    return MotionParams(**motion)
+
+
+class HoldingEnv(gym.Env):
+    """Hold an upright or horizontal humanoid (see the module docstring for the spaces).
+
+    Args:
+        scenario: ``upright`` (shoulder drag) or ``horizontal`` (cradle lift).
+        body: a preset name (``standard``, ``slim``, ``stout``), ``HumanoidParams``, or a dict
+            ``{"name": preset, **overrides}``.
+        motion: ``waves`` (default), ``still``, ``floating``, or ``MotionParams``/dict.
+        obs: observation mode ``wl``, ``w`` or ``pos``.
+        noise_sigma: perception noise on the humanoid skeleton points, metres (>= 0).
+        max_steps: episode length T_max.
+        action_scale: radians of target change per unit action.
+        reward_params: the reward's β1, β2, Γ_ref.
+        controller: low-level controller settings.
+        placement: centre/size of the placement square (defaults per scenario).
+        start_pose: name of the arms' start pose in ``wam.sim.baxter.POSES``.
+        render_mode: ``rgb_array`` or ``human``.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 2}
+
+    def __init__(
+        self,
+        scenario: str = "upright",
+        body: str | HumanoidParams | dict[str, Any] = "standard",
+        motion: str | MotionParams | dict[str, Any] = "waves",
+        obs: str = "wl",
+        noise_sigma: float = 0.0,
+        max_steps: int = 10,
+        action_scale: float = 0.3,
+        reward_params: RewardParams | None = None,
+        controller: ControllerParams | dict[str, Any] | None = None,
+        placement: Placement | dict[str, Any] | None = None,
+        start_pose: str = "spawn",
+        render_mode: str | None = None,
+        render_size: tuple[int, int] = (480, 640),
+    ) -> None:
+        if obs not in OBS_MODES:
+            raise ValueError(f"obs={obs!r} is not known; allowed: {', '.join(OBS_MODES)}")
+        if scenario not in SHAPES:
+            raise ValueError(f"scenario={scenario!r} is not known; allowed: {', '.join(SHAPES)}")
+        if not (noise_sigma >= 0.0 and np.isfinite(noise_sigma)):
+            raise ValueError(f"noise_sigma={noise_sigma!r} must be a finite number >= 0 (metres)")
+        if max_steps < 1:
+            raise ValueError(f"max_steps={max_steps!r} must be >= 1")
+        if not 0.0 < action_scale <= 1.0:
+            raise ValueError(f"action_scale={action_scale!r} out of range; allowed (0, 1] rad")
+        if start_pose not in POSES:
+            raise ValueError(f"start_pose={start_pose!r} is not known; allowed: {', '.join(POSES)}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode={render_mode!r}; allowed: rgb_array, human")
+        if isinstance(controller, dict):
+            controller = ControllerParams(**controller)
+        if isinstance(placement, dict):
+            placement = dataclasses.replace(DEFAULT_PLACEMENTS[scenario], **placement)
+        self.scenario, self.obs_mode = scenario, obs
+        self.noise_sigma, self.max_steps = float(noise_sigma), int(max_steps)
+        self.action_scale = float(action_scale)
+        self.reward_params = reward_params or RewardParams()
+        self.body = _as_body(body)
+        self.scene = Scene(self.body, scenario, _as_motion(motion), controller, placement)
+        self.start_qpos = POSES[start_pose].copy()
+        self.build = representation.BUILDERS[scenario]
+        shapes = SHAPES[scenario]
+        boxes = {
+            "writhe": spaces.Box(-0.5, 0.5, shapes["writhe"], np.float32),
+            "laplacian": spaces.Box(-np.inf, np.inf, shapes["points"], np.float32),
+            "positions": spaces.Box(-np.inf, np.inf, shapes["points"], np.float32),
+        }
+        self.observation_space = spaces.Dict({k: boxes[k] for k in OBS_MODES[obs]})
+        self.action_space = spaces.Box(-1.0, 1.0, (14,), np.float32)
+        self.render_mode, self.render_size = render_mode, render_size
+        self._renderer: Any = None
+        self._viewer: Any = None
+        self._t = 0
+        self._linking = 0.0
+        self._last_obs: dict[str, np.ndarray] | None = None
+
+    # --- geometry --------------------------------------------------------------------------
+    def _reference_height(self) -> float:
+        """Height above which arm points are penalised: the shoulders (upright) or the body's
+        centre line (horizontal)."""
+        return float(self.scene.humanoid_pose()[0][2])
+
+    def _measure(self) -> tuple[representation.Representation, dict[str, np.ndarray],
+                                dict[str, np.ndarray]]:
+        robot, human = self.scene.robot_curves(), self.scene.humanoid_curves()
+        return self.build(robot, human), robot, human
+
+    def _observe(self, true_rep: representation.Representation, robot: dict[str, np.ndarray],
+                 human: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        rep = true_rep
+        if self.noise_sigma > 0.0:
+            noisy = {k: v + self.np_random.normal(0.0, self.noise_sigma, v.shape)
+                     for k, v in human.items()}
+            rep = self.build(robot, noisy)
+        out: dict[str, np.ndarray] = {}
+        keys = OBS_MODES[self.obs_mode]
+        if "writhe" in keys:
+            out["writhe"] = rep.writhe.astype(np.float32)
+        if "laplacian" in keys:
+            out["laplacian"] = rep.laplacian().astype(np.float32)
+        if "positions" in keys:
+            out["positions"] = rep.points.astype(np.float32)
+        return out
+
+    def _info(self, rep: representation.Representation,
+              robot: dict[str, np.ndarray]) -> dict[str, Any]:
+        z_r, z_l = representation.arm_heights(robot, self._reference_height())
+        return {
+            "linking": rep.linking,
+            "terms": dict(rep.terms),
+            "z_r": z_r,
+            "z_l": z_l,
+            "success": bool(rep.linking > self.reward_params.linking_ref),
+            "step": self._t,
+        }
+
+    # --- gymnasium API ---------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[dict[str, np.ndarray], dict]:
+        """New episode: humanoid placed uniformly in the square, random wave phase."""
+        super().reset(seed=seed)
+        half = self.scene.placement.square / 2
+        offset = self.np_random.uniform(-half, half, size=2)
+        phase = float(self.np_random.uniform(0.0, 2 * np.pi))
+        if options and "offset" in options:
+            offset = np.asarray(options["offset"], dtype=float)
+        self.scene.reset(self.start_qpos, offset, phase)
+        self._t = 0
+        rep, robot, human = self._measure()
+        self._linking = rep.linking
+        obs = self._observe(rep, robot, human)
+        self._last_obs = obs
+        info = self._info(rep, robot)
+        info["offset"] = offset.copy()
+        return obs, info
+
+    def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
+        """Move the arms towards ``J + scale·a`` and score the resulting hold."""
+        if self._last_obs is None:
+            raise RuntimeError("call reset() before step()")
+        action = np.clip(np.asarray(action, dtype=float).reshape(14), -1.0, 1.0)
+        if not np.isfinite(action).all():
+            raise ValueError(f"action must be finite, got {action.tolist()}")
+        target = self.scene.arm_qpos() + self.action_scale * action
+        report = self.scene.move_arms(target)
+        self._t += 1
+        if not (report.stable and self.scene.is_finite()):
+            info = {"linking": self._linking, "success": False, "unstable": True, "step": self._t,
+                    "settle_time": report.time, "settled": False}
+            return self._last_obs, 0.0, True, False, info
+        rep, robot, human = self._measure()
+        info = self._info(rep, robot)
+        r = reward(self.reward_params, rep.linking, self._linking, info["z_r"], info["z_l"])
+        self._linking = rep.linking
+        obs = self._observe(rep, robot, human)
+        self._last_obs = obs
+        terminated = self._t >= self.max_steps
+        info.update(self.scene.contact_summary())
+        info.update(settle_time=report.time, settled=report.settled, unstable=False)
+        if terminated:
+            info["is_success"] = info["success"]
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(r), terminated, False, info
+
+    # --- rendering -------------------------------------------------------------------------
+    def render(self) -> np.ndarray | None:
+        """``rgb_array``: an offscreen image; ``human``: the MuJoCo viewer (needs a display)."""
+        if self.render_mode == "rgb_array":
+            from wam.sim.render import render_frame
+
+            if self._renderer is None:
+                import mujoco
+
+                self._renderer = mujoco.Renderer(self.scene.model, *self.render_size)
+            return render_frame(self._renderer, self.scene)
+        if self.render_mode == "human":
+            import mujoco.viewer
+
+            if self._viewer is None:
+                self._viewer = mujoco.viewer.launch_passive(self.scene.model, self.scene.data)
+            self._viewer.sync()
+        return None
+
+    def close(self) -> None:
+        """Release the renderer and the viewer."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None

@@ -1,0 +1,452 @@
+"""The only module of wam.report that writes files: figures, tables, results.json, README.md.
+
+Every output is rendered in memory first and then written atomically (temporary file in the
+target directory + ``os.replace``), so a reader never sees a half-written report file.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import os
+import tempfile
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from .collect import (
+    Collection,
+    failed_runs,
+    load_holds,
+    load_matrices,
+    primary_eval_dir,
+)
+from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
+from .paper import PaperReference, load_paper_reference
+from .tables import (
+    CONDITIONS,
+    OBS_LABELS,
+    OBS_ORDER,
+    SMOOTH_WINDOW,
+    results_dict,
+    select_runs,
+    success_table,
+)
+
+DPI = 200
+FIGURE_FILES = (
+    "fig6a_reward.png",
+    "fig6b_online_eval.png",
+    "fig8_noise.png",
+    "fig4_heatmaps.png",
+    "fig7_holds.png",
+)
+TABLE_FILES = ("table_success.md", "table_success.csv")
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` via a temporary file in the same directory and os.replace."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.chmod(tmp, 0o644)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Atomic UTF-8 text write (see :func:`atomic_write_bytes`)."""
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _png(fig: Figure) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI)
+    return buf.getvalue()
+
+
+def _f(x: Any, digits: int = 2) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    return f"{x:.{digits}f}"
+
+
+def _ci(lo: Any, hi: Any) -> str:
+    if lo is None or hi is None or not (math.isfinite(lo) and math.isfinite(hi)):
+        return "no CI (single sample)"
+    return f"95 % CI {lo:.2f} to {hi:.2f}"
+
+
+def _s(x: Any) -> str:
+    """Text cell; missing values (None/NaN) become a dash."""
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "–"
+    return str(x)
+
+
+def success_markdown(table: pd.DataFrame) -> str:
+    """Markdown version of the success table (mean ± s.d. in %)."""
+    lines = [
+        "| Condition | This reproduction (%) | Batches | Episodes | Paper (%) |",
+        "|---|---|---|---|---|",
+    ]
+    for r in table.itertuples():
+        if math.isfinite(r.paper_mean):
+            paper = f"{r.paper_mean:.1f}" + (
+                f" ± {r.paper_std:.2f}" if math.isfinite(r.paper_std) else " (text only)"
+            )
+        else:
+            paper = "not reported"
+        lines.append(
+            f"| {r.condition} | {r.mean:.1f} ± {r.std:.2f} | {r.n_batches} | {r.n_episodes} "
+            f"| {paper} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _success_sentences(results: Mapping, paper: PaperReference) -> list[str]:
+    out = []
+    for cond, r in results["success"].items():
+        ref = paper["success"].get(cond)
+        if ref is None:
+            ref_txt = "paper: no number (qualitative only)"
+        elif ref.get("std") is None:
+            ref_txt = f"paper {ref['mean']:.1f} % ({ref.get('note', 'no s.d.')}, no s.d.)"
+        else:
+            ref_txt = f"paper {ref['mean']:.1f} ± {ref['std']:.1f} %"
+        if r is None:
+            out.append(f"- {cond}: no data (not evaluated) — {ref_txt}.")
+        else:
+            diff = "" if ref is None else f"difference {r['mean'] - ref['mean']:+.1f} points; "
+            out.append(
+                f"- {cond}: {r['mean']:.1f} ± {r['std']:.1f} % vs {ref_txt}; {diff}"
+                f"{r['n_batches']} batches, {r['n_episodes']} episodes."
+            )
+    return out
+
+
+def _reward_sentences(results: Mapping) -> list[str]:
+    training = {k: v for k, v in results["training"].items() if v is not None}
+    finals = {
+        k: v["final_reward_smoothed"]
+        for k, v in training.items()
+        if v.get("final_reward_smoothed") is not None
+    }
+    out = []
+    for k, v in finals.items():
+        rate = training[k]["success_rate_mean"]
+        out.append(
+            f"- {OBS_LABELS.get(k, k)}: smoothed reward mean at the last episode r = {_f(v, 3)} "
+            f"({training[k]['n_seeds']} seeds; training success rate "
+            f"{_f(None if rate is None else 100 * rate, 1)} %)."
+        )
+    if len(finals) >= 2:
+        ranking = sorted(finals, key=lambda k: -finals[k])
+        ours = " > ".join(OBS_LABELS.get(k, k) for k in ranking)
+        paper_rank = [k for k in OBS_ORDER if k in finals]
+        verdict = "matches" if ranking == paper_rank else "differs from"
+        out.append(
+            f"- Ordering at the last episode: {ours}; this {verdict} the paper's ordering "
+            f"({' > '.join(OBS_LABELS[k] for k in paper_rank)}; Sec. V-A: W+L converges after "
+            "about 600 episodes, W is worse, P fails). The paper's Fig. 6a data are not in its "
+            "LaTeX source, so only the ordering is compared."
+        )
+    return out or ["- No training data."]
+
+
+def _nearest(episodes: Sequence[int], target: int) -> int:
+    return min(range(len(episodes)), key=lambda i: abs(episodes[i] - target))
+
+
+def _online_sentences(results: Mapping, paper: PaperReference) -> list[str]:
+    ref = paper["online_eval"]
+    out = []
+    for obs, r in results["online_eval"].items():
+        if r is None:
+            out.append(f"- {OBS_LABELS.get(obs, obs)}: no data.")
+            continue
+        ep = r["episodes"][-1]
+        text = (
+            f"- {OBS_LABELS.get(obs, obs)}: {_f(r['linking'][-1])} at episode {ep} "
+            f"({_ci(r['lower'][-1], r['upper'][-1])}, {r['n_seeds']} seeds)"
+        )
+        if obs == "wl":
+            i = _nearest(ref["episodes"], ep)
+            j = _nearest(ref["band_episodes"], ep)
+            text += (
+                f" vs paper W+L {ref['linking'][i]:.2f} at episode {ref['episodes'][i]} "
+                f"(95 % CI {ref['band_lower'][j]:.2f}–{ref['band_upper'][j]:.2f})"
+            )
+        out.append(text + ".")
+    return out
+
+
+def _noise_sentences(results: Mapping, paper: PaperReference) -> list[str]:
+    out = []
+    for key, mean in results["noise"].items():
+        ref = paper["noise"].get(key)
+        ref_txt = (
+            f"paper {ref['linking'][-1]:.2f} (band {ref['lower'][-1]:.2f}–{ref['upper'][-1]:.2f})"
+            if ref
+            else "paper: not reported"
+        )
+        if mean is None:
+            out.append(f"- σ = {key} m: no data (not evaluated) — {ref_txt}.")
+            continue
+        ci = results["noise_ci95"][key]
+        out.append(
+            f"- σ = {key} m: {GAMMA_TXT} at step {ci['steps'][-1]} = {_f(mean[-1])} "
+            f"({_ci(ci['lower'][-1], ci['upper'][-1])}, n = {ci['n']} episodes) vs {ref_txt}."
+        )
+    return out
+
+
+GAMMA_TXT = "Γ_U"
+
+
+def _runs_table(collection: Collection) -> list[str]:
+    lines = [
+        "| Run | Status | Commit | Machine | Train wall time (s) | Eval wall time (s) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in collection.runs.itertuples():
+        lines.append(
+            f"| `{r.path}` | {r.status} | {_s(r.git_commit)} | {_s(r.machine)} "
+            f"| {_f(r.wall_time_s, 1)} | {_f(r.eval_wall_time_s, 1)} |"
+        )
+    return lines
+
+
+def _eval_commands(collection: Collection) -> list[str]:
+    runs = collection.runs[collection.runs["eval_command"].notna()]
+    return [
+        f"- `{r.path}`: `{r.eval_command}` (commit {_s(r.eval_git_commit)}, machine "
+        f"{_s(r.eval_machine)}, {_f(r.eval_wall_time_s, 1)} s)"
+        for r in runs.itertuples()
+    ]
+
+
+def _unique(values: pd.Series) -> str:
+    return ", ".join(sorted({str(v) for v in values.dropna()})) or "n/a"
+
+
+def build_readme(
+    collection: Collection,
+    results: Mapping,
+    paper: PaperReference,
+    figures: Sequence[str],
+    meta: Mapping[str, Any],
+    eval_dir: Path | None,
+    matrices: Mapping | None,
+    holds: Mapping | None,
+) -> str:
+    """README.md text: every figure/table with generated comparison sentences and provenance."""
+    cond = results["condition"]
+    runs = results["runs"]
+    train_wall = collection.complete_runs["wall_time_s"].dropna()
+    lines = [
+        "# Reproduction report: Yuan et al., ICRA 2019",
+        "",
+        "Generated automatically by `wam.report`; every sentence below is filled in from the "
+        "numbers in `results.json` (placeholders for the discussion, not hand-written claims). "
+        f"Paper numbers: {paper.get('source')}.",
+        "",
+        f"Training condition compared: scenario `{cond['scenario']}`, body `{cond['body']}`, "
+        f"training noise σ = {cond['sigma']}. Runs: {runs['found']} of {runs['expected']} "
+        f"expected runs complete ({runs['complete_total']} complete run directories in total).",
+        "",
+    ]
+
+    lines += ["## Fig. 6a — training reward", ""]
+    if "fig6a_reward.png" in figures:
+        lines += [
+            "![Fig. 6a](fig6a_reward.png)",
+            "",
+            "Reward mean per step of every episode, each run smoothed with a "
+            f"{SMOOTH_WINDOW}-point centred rolling mean, then averaged over seeds; "
+            "band = ±1 sample s.d. over seeds.",
+            "",
+        ]
+    lines += [*_reward_sentences(results), ""]
+
+    lines += ["## Fig. 6b — online evaluation", ""]
+    if "fig6b_online_eval.png" in figures:
+        lines += [
+            "![Fig. 6b](fig6b_online_eval.png)",
+            "",
+            "Mean final Γ_U of the deterministic policy vs training episode (log x); band = 95 % "
+            "Student-t confidence interval of the mean over seeds. Dashed: paper W+L with its "
+            "95 % CI band.",
+            "",
+        ]
+    lines += [*_online_sentences(results, paper), ""]
+
+    lines += ["## Fig. 8 — perception noise", ""]
+    if "fig8_noise.png" in figures:
+        lines += [
+            "![Fig. 8](fig8_noise.png)",
+            "",
+            "Γ_U after each step for each perception-noise σ (m); band = 95 % Student-t CI of the "
+            "mean over episodes. Right panel: the paper's curves and bands. Note that the paper's "
+            "bands (half-width ≈ 0.57 at step 10, 100 episodes) are symmetric about the mean and "
+            "far wider than a CI of the mean over 100 episodes; they look like ±1.96 s.d. of "
+            "single episodes, so band widths are not directly comparable.",
+            "",
+        ]
+    lines += [*_noise_sentences(results, paper), ""]
+
+    lines += ["## Fig. 4 — Writhe matrix and Laplacian coordinates", ""]
+    if "fig4_heatmaps.png" in figures and matrices is not None:
+        g0 = matrices.get("linking_first")
+        g1 = matrices.get("linking_final")
+        lines += [
+            "![Fig. 4](fig4_heatmaps.png)",
+            "",
+            f"W_U (20×14) and L_U (38×3) at the first and final step of one episode of "
+            f"`{eval_dir}`; colour scales shared per row. Γ_U rises from "
+            f"{_f(None if g0 is None else float(g0))} to {_f(None if g1 is None else float(g1))} "
+            "(paper Fig. 4 shows the same qualitative increase; it gives no numbers).",
+            "",
+        ]
+    else:
+        lines += ["- No eval/matrices.npz found.", ""]
+
+    lines += ["## Fig. 7 — example holds", ""]
+    if "fig7_holds.png" in figures and holds:
+        lines += ["![Fig. 7](fig7_holds.png)", "", f"Rendered final holds from `{eval_dir}`.", ""]
+        examples = paper.get("holds_examples", {})
+        for c, h in holds.items():
+            ref = examples.get(c)
+            ref_txt = (
+                f"paper examples Γ_U = {', '.join(f'{v:.1f}' for v in ref)}"
+                if ref
+                else "paper: qualitative only"
+            )
+            lines.append(f"- {c}: Γ_U = {_f(h.get('linking'))} ({ref_txt}).")
+        lines.append("")
+    else:
+        lines += ["- No eval/holds.json found.", ""]
+
+    lines += ["## Table II — success rates", ""]
+    lines += [
+        "Success = final Γ_U > 1.5 after 10 steps. Per condition: mean ± population s.d. "
+        "(ddof = 0, the estimator that reproduces the paper's values) of the per-batch success "
+        "rate. Files: `table_success.md`, `table_success.csv`.",
+        "",
+    ]
+    if "table_success.md" in figures:
+        lines += [success_markdown(success_table(collection.success, paper)), ""]
+    lines += [*_success_sentences(results, paper), ""]
+    nulls = [c for c in CONDITIONS if results["success"].get(c) is None]
+    if nulls:
+        lines += [f"Null in results.json (no data): {', '.join(nulls)}.", ""]
+
+    lines += ["## Missing or failed runs", ""]
+    problems = list(runs["missing"])
+    problems += [f for f in failed_runs(collection) if not any(f in m for m in runs["missing"])]
+    problems += [f"warning: {w}" for w in collection.warnings]
+    lines += [f"- {p}" for p in problems] if problems else ["None."]
+    lines.append("")
+
+    lines += ["## Provenance", ""]
+    lines += [
+        f"- Report command: `{meta.get('command', 'n/a')}`",
+        f"- Report git commit: {meta.get('git_commit', 'n/a')}",
+        f"- Report machine: {meta.get('machine', 'n/a')}",
+        f"- Report generated: {meta.get('generated_at', 'n/a')}; report wall time "
+        f"(collect + render): {_f(meta.get('wall_time_s'), 1)} s",
+        f"- Training wall time over complete runs: total {_f(float(train_wall.sum()), 1)} s, "
+        f"mean {_f(float(train_wall.mean()) if len(train_wall) else None, 1)} s per run",
+        f"- Training commits: {_unique(collection.complete_runs['git_commit'])}",
+        f"- Training machines: {_unique(collection.complete_runs['machine'])}",
+        "",
+    ]
+    cmds = _eval_commands(collection)
+    if cmds:
+        lines += ["Evaluation commands:", "", *cmds, ""]
+    lines += ["Runs:", "", *_runs_table(collection), ""]
+    return "\n".join(lines)
+
+
+def _json_default(obj: Any) -> Any:
+    if hasattr(obj, "item"):
+        return obj.item()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def write_report(
+    collection: Collection,
+    out_dir: str | Path,
+    meta: Mapping[str, Any] | None = None,
+    *,
+    expected_obs: Sequence[str] = OBS_ORDER,
+    expected_seeds: Sequence[int] = range(5),
+    scenario: str = "upright",
+    body: str = "standard",
+    sigma: float = 0.0,
+    paper: PaperReference | None = None,
+) -> list[Path]:
+    """Write figures with data, the success table, results.json and README.md to ``out_dir``.
+
+    Report files from an earlier run that no longer have data are removed so the directory
+    always matches README.md. Returns the written paths.
+    """
+    start = time.perf_counter()
+    out = Path(out_dir)
+    meta = dict(meta or {})
+    paper = load_paper_reference() if paper is None else paper
+    results = results_dict(collection, paper, expected_obs, expected_seeds, scenario, body, sigma)
+
+    eval_dir = primary_eval_dir(collection)
+    matrices = load_matrices(eval_dir) if eval_dir else None
+    holds = load_holds(eval_dir) if eval_dir else None
+    episodes = select_runs(collection.episodes, scenario, body, sigma)
+    online = select_runs(collection.online_eval, scenario, body, sigma)
+
+    builders: dict[str, Callable[[], Figure]] = {}
+    if not episodes.empty:
+        builders["fig6a_reward.png"] = lambda: fig6a_reward(episodes)
+    if not online.empty:
+        builders["fig6b_online_eval.png"] = lambda: fig6b_online_eval(online, paper)
+    if not collection.noise.empty:
+        builders["fig8_noise.png"] = lambda: fig8_noise(collection.noise, paper)
+    if matrices is not None:
+        builders["fig4_heatmaps.png"] = lambda: fig4_heatmaps(matrices)
+    if holds:
+        builders["fig7_holds.png"] = lambda: fig7_holds(holds, eval_dir)
+    payload: dict[str, bytes] = {name: _png(build()) for name, build in builders.items()}
+
+    table = success_table(collection.success, paper)
+    if not table.empty:
+        payload["table_success.csv"] = table.to_csv(index=False, float_format="%.4f").encode()
+        payload["table_success.md"] = success_markdown(table).encode()
+    payload["results.json"] = (
+        json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n"
+    ).encode()
+    meta["wall_time_s"] = float(meta.get("wall_time_s") or 0.0) + time.perf_counter() - start
+    readme = build_readme(
+        collection, results, paper, list(payload), meta, eval_dir, matrices, holds
+    )
+    payload["README.md"] = readme.encode("utf-8")
+
+    written = []
+    for name, data in payload.items():
+        atomic_write_bytes(out / name, data)
+        written.append(out / name)
+    for stale in (*FIGURE_FILES, *TABLE_FILES):
+        if stale not in payload:
+            (out / stale).unlink(missing_ok=True)
+    return written

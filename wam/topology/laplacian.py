@@ -1,0 +1,210 @@
+"""Delaunay graph edges and Laplacian coordinates of a 3-D point set.
+
+``laplacian_coordinates`` gives every point its offset from the inverse-distance weighted mean
+of its graph neighbours, ``δ_i = p_i − Σ_j α_ij p_j`` with
+``α_ij = (1/|p_j − p_i|) / Σ_k (1/|p_k − p_i|)``, computed as ``−Σ_j α_ij (p_j − p_i)`` (only
+differences, so exactly translation invariant) with one ``np.bincount`` over the edges.
+
+The graph is the 3-D Delaunay tetrahedralisation (qhull, default options, no joggle). Points
+that qhull leaves out of every tetrahedron (duplicates and points within its precision of
+another) are attached to their nearest triangulated point: they get an edge to it and copies of
+its edges. When qhull cannot triangulate in 3-D (all points coplanar or collinear, fewer than
+five points in degenerate position) the fallback is deterministic: merge exact duplicates,
+project the distinct points on their principal affine subspace (SVD) and triangulate in 2-D, or
+chain them along the line in 1-D, then attach the duplicates as above. Zero-length edges
+(shorter than ``1e-12`` times the longest edge) carry no weight; a point without any other
+neighbour gets ``δ = 0``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import Delaunay, QhullError
+
+__all__ = ["delaunay_edges", "laplacian_coordinates"]
+
+RANK_TOL = 1e-9
+"""Singular values below this fraction of the largest one count as zero (affine rank)."""
+
+ZERO_EDGE_TOL = 1e-12
+"""Edges shorter than this fraction of the longest edge count as zero length (no weight)."""
+
+_PAIRS = {k: np.array(np.triu_indices(k, 1)) for k in (2, 3, 4)}  # vertex pairs of a simplex
+
+
+def _as_points(points: ArrayLike) -> NDArray[np.float64]:
+    """``points`` as a finite float64 array of shape ``(N, 3)``."""
+    pts = np.asarray(points, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise ValueError(f"points must have shape (N, 3), got {pts.shape}")
+    if not np.isfinite(pts).all():
+        raise ValueError("points must contain only finite values (no NaN or Inf)")
+    return pts
+
+
+def _as_edges(edges: ArrayLike, n_points: int) -> NDArray[np.int64]:
+    """User edges as unique sorted ``(E, 2)`` int64 pairs ``i < j`` of valid point indices."""
+    arr = np.asarray(edges)
+    if arr.size == 0:
+        return np.empty((0, 2), dtype=np.int64)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"edges must have shape (E, 2), got {arr.shape}")
+    if not np.issubdtype(arr.dtype, np.integer):
+        raise ValueError(f"edges must hold integer point indices, got dtype {arr.dtype}")
+    if arr.min() < 0 or arr.max() >= n_points:
+        raise ValueError(f"edges must index points in [0, {n_points}), got {arr.min()}..{arr.max()}")
+    arr = arr.astype(np.int64)
+    return _unique_edges(arr[:, 0], arr[:, 1], n_points)
+
+
+def _unique_edges(a: NDArray[np.int64], b: NDArray[np.int64], n: int) -> NDArray[np.int64]:
+    """Unique undirected edges ``(E, 2)``, ``i < j``, lexicographically sorted, no self loops."""
+    keys = np.minimum(a, b) * n + np.maximum(a, b)
+    keys = keys[a != b]
+    keys.sort()
+    if keys.size:
+        keep = np.empty(keys.shape, dtype=bool)
+        keep[0] = True
+        np.not_equal(keys[1:], keys[:-1], out=keep[1:])
+        keys = keys[keep]
+    out = np.empty((keys.size, 2), dtype=np.int64)
+    np.floor_divide(keys, n, out=out[:, 0])
+    np.subtract(keys, out[:, 0] * n, out=out[:, 1])
+    return out
+
+
+def _attach(
+    edges: NDArray[np.int64], extra: NDArray[np.int64], reps: NDArray[np.int64], n: int
+) -> NDArray[np.int64]:
+    """Add points ``extra`` to the graph: each gets an edge to ``reps[k]`` and all its edges."""
+    src = np.concatenate((edges[:, 0], edges[:, 1]))
+    dst = np.concatenate((edges[:, 1], edges[:, 0]))
+    order = np.argsort(src, kind="stable")
+    src, dst = src[order], dst[order]
+    start = np.searchsorted(src, reps, side="left")
+    count = np.searchsorted(src, reps, side="right") - start
+    owner = np.repeat(extra, count)
+    offset = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    neighbour = dst[np.repeat(start, count) + offset]
+    a = np.concatenate((edges[:, 0], extra, owner))
+    b = np.concatenate((edges[:, 1], reps, neighbour))
+    return _unique_edges(a, b, n)
+
+
+def _triangulate(coords: NDArray[np.float64]) -> NDArray[np.int64] | None:
+    """Delaunay edges of ``coords`` ``(M, d)``, d = 2 or 3, or None if qhull cannot do it.
+
+    Points qhull leaves out of every simplex are attached to their nearest vertex.
+    """
+    try:
+        simplices = Delaunay(coords).simplices
+    except QhullError:
+        return None
+    if simplices.shape[0] == 0:
+        return None
+    m = coords.shape[0]
+    simplices = simplices.astype(np.int64)
+    pairs = _PAIRS[simplices.shape[1]]
+    edges = _unique_edges(simplices[:, pairs[0]].ravel(), simplices[:, pairs[1]].ravel(), m)
+    used = np.zeros(m, dtype=bool)
+    used[simplices.ravel()] = True
+    if used.all():
+        return edges
+    vertices = np.flatnonzero(used)
+    extra = np.flatnonzero(~used)
+    diff = coords[extra, None, :] - coords[None, vertices, :]
+    nearest = vertices[np.argmin(np.einsum("ijk,ijk->ij", diff, diff), axis=1)]
+    return _attach(edges, extra, nearest, m)
+
+
+def _chain(coords: NDArray[np.float64], direction: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Edges between consecutive points along ``direction`` (the 1-D Delaunay graph)."""
+    order = np.argsort(coords @ direction, kind="stable").astype(np.int64)
+    return _unique_edges(order[:-1], order[1:], coords.shape[0])
+
+
+def _fallback_edges(pts: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Graph of a set qhull cannot triangulate in 3-D: dedupe, triangulate in the principal
+    affine subspace (3-D, 2-D, then 1-D as each fails), attach duplicates to their first copy."""
+    n = pts.shape[0]
+    _, first, inverse = np.unique(pts, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    order = np.argsort(first)  # distinct points in order of first appearance
+    reps = first[order]
+    group = np.empty_like(order)
+    group[order] = np.arange(order.size)
+    rep_of = reps[group[inverse]]  # first copy of every point
+    uniq = pts[reps]
+    local: NDArray[np.int64] = np.empty((0, 2), dtype=np.int64)
+    if uniq.shape[0] >= 2:
+        centred = uniq - uniq.mean(axis=0)
+        _, sing, vt = np.linalg.svd(centred, full_matrices=False)
+        rank = int(np.count_nonzero(sing > RANK_TOL * sing[0]))
+        found = None
+        for dim in range(min(rank, 3), 1, -1):
+            found = _triangulate(centred @ vt[:dim].T)
+            if found is not None:
+                break
+        local = found if found is not None else _chain(centred, vt[0])
+    edges = reps[local] if local.size else local
+    dups = np.flatnonzero(rep_of != np.arange(n))
+    if dups.size:
+        return _attach(edges, dups, rep_of[dups], n)
+    return _unique_edges(edges[:, 0], edges[:, 1], n)
+
+
+def _edges(pts: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Delaunay edges of validated points (fast qhull path, deterministic fallback)."""
+    if pts.shape[0] < 2:
+        return np.empty((0, 2), dtype=np.int64)
+    edges = _triangulate(pts)
+    return edges if edges is not None else _fallback_edges(pts)
+
+
+def delaunay_edges(points: ArrayLike) -> NDArray[np.int64]:
+    """Unique undirected edges of the 3-D Delaunay tetrahedralisation of ``points`` ``(N, 3)``.
+
+    Returns ``(E, 2)`` int64 with ``i < j``, sorted lexicographically. Degenerate sets
+    (coplanar, collinear, duplicates, fewer than five points) fall back to a lower-dimensional
+    triangulation; see the module docstring. Never raises a qhull error.
+    """
+    return _edges(_as_points(points))
+
+
+def laplacian_coordinates(
+    points: ArrayLike, edges: ArrayLike | None = None
+) -> NDArray[np.float64]:
+    """Laplacian coordinates ``δ`` ``(N, 3)`` of ``points`` ``(N, 3)`` on a graph.
+
+    ``δ_i = p_i − Σ_j α_ij p_j`` over the neighbours j of i with inverse-distance weights
+    ``α_ij ∝ 1/|p_j − p_i|`` summing to 1. ``edges`` ``(E, 2)`` (undirected point index pairs)
+    defaults to ``delaunay_edges(points)``. Zero-length edges are ignored; points with no
+    neighbour at nonzero distance get ``δ = 0``.
+    """
+    pts = _as_points(points)
+    n = pts.shape[0]
+    graph = _edges(pts) if edges is None else _as_edges(edges, n)
+    delta = np.zeros((n, 3))
+    if graph.shape[0] == 0:
+        return delta
+    i, j = graph[:, 0], graph[:, 1]
+    diff = pts[j] - pts[i]
+    length = np.sqrt(np.einsum("ea,ea->e", diff, diff))
+    longest = length.max()
+    if longest == 0.0:
+        return delta
+    weight = np.divide(1.0, length, out=np.zeros_like(length),
+                       where=length > ZERO_EDGE_TOL * longest)
+    n_edges = graph.shape[0]
+    values = np.empty((2 * n_edges, 4))
+    np.multiply(diff, weight[:, None], out=values[:n_edges, :3])
+    np.negative(values[:n_edges, :3], out=values[n_edges:, :3])
+    values[:n_edges, 3] = weight
+    values[n_edges:, 3] = weight
+    keys = np.concatenate((i, j))[:, None] * 4 + np.arange(4)
+    acc = np.bincount(keys.ravel(), weights=values.ravel(), minlength=4 * n).reshape(n, 4)
+    total = acc[:, 3]
+    has = total > 0.0
+    delta[has] = acc[has, :3] / -total[has, None]
+    return delta
