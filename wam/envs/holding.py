@@ -86,7 +86,7 @@ class HoldingEnv(gym.Env):
         obs: str = "wl",
         noise_sigma: float = 0.0,
         max_steps: int = 10,
-        action_scale: float = 0.3,
+        action_scale: float = 0.5,
         reward_params: RewardParams | None = None,
         controller: ControllerParams | dict[str, Any] | None = None,
         placement: Placement | dict[str, Any] | None = None,

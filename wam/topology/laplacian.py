@@ -31,6 +31,7 @@ ZERO_EDGE_TOL = 1e-12
 """Edges shorter than this fraction of the longest edge count as zero length (no weight)."""
 
 _PAIRS = {k: np.array(np.triu_indices(k, 1)) for k in (2, 3, 4)}  # vertex pairs of a simplex
+_DENSE_MAX = 2048  # up to this many points edges are deduplicated in an n×n boolean table
 
 
 def _as_points(points: ArrayLike) -> NDArray[np.float64]:
@@ -60,18 +61,17 @@ def _as_edges(edges: ArrayLike, n_points: int) -> NDArray[np.int64]:
 
 def _unique_edges(a: NDArray[np.int64], b: NDArray[np.int64], n: int) -> NDArray[np.int64]:
     """Unique undirected edges ``(E, 2)``, ``i < j``, lexicographically sorted, no self loops."""
-    keys = np.minimum(a, b) * n + np.maximum(a, b)
-    keys = keys[a != b]
-    keys.sort()
-    if keys.size:
-        keep = np.empty(keys.shape, dtype=bool)
-        keep[0] = True
-        np.not_equal(keys[1:], keys[:-1], out=keep[1:])
-        keys = keys[keep]
-    out = np.empty((keys.size, 2), dtype=np.int64)
-    np.floor_divide(keys, n, out=out[:, 0])
-    np.subtract(keys, out[:, 0] * n, out=out[:, 1])
-    return out
+    keys = np.minimum(a, b)
+    keys *= n
+    keys += np.maximum(a, b)
+    if n <= _DENSE_MAX:  # mark a flat n×n table: sorted and unique in one pass, no sort
+        table = np.zeros(n * n, dtype=bool)
+        table[keys] = True
+        table[:: n + 1] = False  # self loops
+        keys = np.flatnonzero(table)
+    else:
+        keys = np.unique(keys[a != b])
+    return np.stack(np.divmod(keys, n), axis=1).astype(np.int64, copy=False)
 
 
 def _attach(
@@ -186,25 +186,25 @@ def laplacian_coordinates(
     n = pts.shape[0]
     graph = _edges(pts) if edges is None else _as_edges(edges, n)
     delta = np.zeros((n, 3))
-    if graph.shape[0] == 0:
+    n_edges = graph.shape[0]
+    if n_edges == 0:
         return delta
-    i, j = graph[:, 0], graph[:, 1]
-    diff = pts[j] - pts[i]
-    length = np.sqrt(np.einsum("ea,ea->e", diff, diff))
+    ends = graph.T.ravel()  # all i, then all j
+    coords = pts.T.take(ends, axis=1)  # (3, 2E) component-major
+    diff = coords[:, n_edges:] - coords[:, :n_edges]  # p_j - p_i
+    length = np.sqrt(np.einsum("ae,ae->e", diff, diff))
     longest = length.max()
     if longest == 0.0:
         return delta
-    weight = np.divide(1.0, length, out=np.zeros_like(length),
-                       where=length > ZERO_EDGE_TOL * longest)
-    n_edges = graph.shape[0]
-    values = np.empty((2 * n_edges, 4))
-    np.multiply(diff, weight[:, None], out=values[:n_edges, :3])
-    np.negative(values[:n_edges, :3], out=values[n_edges:, :3])
-    values[:n_edges, 3] = weight
-    values[n_edges:, 3] = weight
-    keys = np.concatenate((i, j))[:, None] * 4 + np.arange(4)
-    acc = np.bincount(keys.ravel(), weights=values.ravel(), minlength=4 * n).reshape(n, 4)
-    total = acc[:, 3]
-    has = total > 0.0
-    delta[has] = acc[has, :3] / -total[has, None]
+    # Rows (Σ w (p_j - p_i) per component, Σ w) for both ends of every edge, one bincount.
+    values = np.zeros((4, 2 * n_edges))
+    weight = values[3, :n_edges]
+    np.divide(1.0, length, out=weight, where=length > ZERO_EDGE_TOL * longest)
+    np.multiply(diff, weight, out=values[:3, :n_edges])
+    np.negative(values[:3, :n_edges], out=values[:3, n_edges:])
+    values[3, n_edges:] = weight
+    keys = np.add.outer(np.arange(0, 4 * n, n), ends).ravel()
+    acc = np.bincount(keys, weights=values.ravel(), minlength=4 * n).reshape(4, n)
+    total = acc[3][:, None]
+    np.divide(acc[:3].T, -total, out=delta, where=total > 0.0)
     return delta
