@@ -53,8 +53,9 @@ def _as_edges(edges: ArrayLike, n_points: int) -> NDArray[np.int64]:
         raise ValueError(f"edges must have shape (E, 2), got {arr.shape}")
     if not np.issubdtype(arr.dtype, np.integer):
         raise ValueError(f"edges must hold integer point indices, got dtype {arr.dtype}")
-    if arr.min() < 0 or arr.max() >= n_points:
-        raise ValueError(f"edges must index points in [0, {n_points}), got {arr.min()}..{arr.max()}")
+    low, high = int(arr.min()), int(arr.max())
+    if low < 0 or high >= n_points:
+        raise ValueError(f"edges must index points in [0, {n_points}), got {low}..{high}")
     arr = arr.astype(np.int64)
     return _unique_edges(arr[:, 0], arr[:, 1], n_points)
 

@@ -1,0 +1,3 @@
+# Preset values live in wam.sim.humanoid.PRESETS; set a key here or on the command line
+# (body.height=1.9) to override one.
+name: slim

@@ -1,0 +1,77 @@
+"""Build environments and the RecurrentPPO agent from a validated config."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import torch
+from omegaconf import DictConfig
+from sb3_contrib import RecurrentPPO
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
+
+from wam.agents.policy import TopologyLstmPolicy
+from wam.config import body_params
+from wam.envs.holding import HoldingEnv
+from wam.envs.reward import RewardParams
+from wam.sim.controller import ControllerParams
+from wam.sim.motion import MotionParams
+
+
+def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
+    """Keyword arguments of ``HoldingEnv`` for a config (``overrides`` win)."""
+    e = cfg.env
+    kwargs: dict[str, Any] = {
+        "scenario": cfg.scenario.name,
+        "body": body_params(cfg),
+        "motion": MotionParams(name=cfg.motion.name, amplitude=cfg.motion.amplitude,
+                               period=cfg.motion.period, tilt_pitch=cfg.motion.tilt_pitch,
+                               tilt_roll=cfg.motion.tilt_roll),
+        "obs": cfg.obs.name,
+        "noise_sigma": float(cfg.noise.sigma),
+        "max_steps": int(e.max_steps),
+        "action_scale": float(e.action_scale),
+        "reward_params": RewardParams(beta1=e.beta1, beta2=e.beta2, linking_ref=e.linking_ref),
+        "controller": ControllerParams(max_time=e.controller_max_time),
+    }
+    kwargs.update(overrides)
+    return kwargs
+
+
+def _env_factory(kwargs: dict[str, Any]) -> Callable[[], gym.Env]:
+    return lambda: HoldingEnv(**kwargs)
+
+
+def make_vec_env(kwargs: dict[str, Any], n_envs: int, seed: int, kind: str = "subproc") -> VecEnv:
+    """``n_envs`` copies of the env; env ``i`` is seeded ``seed + i`` at its first reset."""
+    fns = [_env_factory(kwargs) for _ in range(n_envs)]
+    venv: VecEnv = SubprocVecEnv(fns, start_method="fork") if kind == "subproc" and n_envs > 1 \
+        else DummyVecEnv(fns)
+    venv.seed(seed)
+    return venv
+
+
+def build_model(cfg: DictConfig, venv: VecEnv, tensorboard_log: str | None) -> RecurrentPPO:
+    """RecurrentPPO with the paper's network, configured by ``cfg.algo``."""
+    a = cfg.algo
+    torch.set_num_threads(int(cfg.train.torch_threads))
+    return RecurrentPPO(
+        TopologyLstmPolicy,
+        venv,
+        learning_rate=a.learning_rate,
+        n_steps=a.n_steps,
+        batch_size=a.batch_size,
+        n_epochs=a.n_epochs,
+        gamma=a.gamma,
+        gae_lambda=a.gae_lambda,
+        clip_range=a.clip_range,
+        ent_coef=a.ent_coef,
+        vf_coef=a.vf_coef,
+        max_grad_norm=a.max_grad_norm,
+        policy_kwargs={"initial_std": a.initial_std, "lstm_hidden_size": a.lstm_hidden_size},
+        tensorboard_log=tensorboard_log,
+        seed=int(cfg.seed),
+        device="cpu",
+        verbose=0,
+    )

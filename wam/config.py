@@ -1,0 +1,207 @@
+"""Typed configuration: the single source of truth for every setting of a run.
+
+The dataclasses are registered in Hydra's ConfigStore as the schema of ``conf/config.yaml``, so
+type errors (``body.height=abc``) fail at composition. ``validate`` checks ranges and choices
+and raises ``ConfigError`` with one line naming the key, the bad value and what is allowed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, OmegaConf
+
+from wam.sim.humanoid import PRESETS, HumanoidParams, make_params
+from wam.sim.motion import MOTIONS
+
+
+class ConfigError(ValueError):
+    """A configuration value outside what is allowed."""
+
+
+@dataclass
+class ScenarioConf:
+    """``upright`` (shoulder drag) or ``horizontal`` (cradle lift)."""
+
+    name: str = "upright"
+
+
+@dataclass
+class BodyConf:
+    """A humanoid preset; any parameter set here (``body.height=1.9``) overrides the preset's,
+    ``None`` keeps the preset value (see ``wam.sim.humanoid.PRESETS``)."""
+
+    name: str = "standard"
+    height: float | None = None
+    shoulder_width: float | None = None
+    torso_width: float | None = None
+    torso_depth: float | None = None
+    upper_arm_length: float | None = None
+    forearm_length: float | None = None
+    arm_radius: float | None = None
+    arm_abduction: float | None = None
+    mass: float | None = None
+
+
+@dataclass
+class ObsConf:
+    """Observation mode: ``wl`` (Writhe + Laplacian), ``w`` (Writhe), ``pos`` (positions)."""
+
+    name: str = "wl"
+
+
+@dataclass
+class MotionConf:
+    """Humanoid motion: ``waves`` (bobbing), ``still``, ``floating`` (fixed, tilted)."""
+
+    name: str = "waves"
+    amplitude: float = 0.125
+    period: float = 4.0
+    tilt_pitch: float = -0.45
+    tilt_roll: float = 0.15
+
+
+@dataclass
+class NoiseConf:
+    """Perception noise on the humanoid skeleton points (metres)."""
+
+    sigma: float = 0.0
+
+
+@dataclass
+class EnvConf:
+    """Episode, action and reward settings (the paper's Table I values)."""
+
+    max_steps: int = 10
+    action_scale: float = 0.5
+    beta1: float = 5.0
+    beta2: float = 1.0
+    linking_ref: float = 1.5
+    controller_max_time: float = 2.0
+
+
+@dataclass
+class AlgoConf:
+    """RecurrentPPO settings. ``fast`` (default) is tuned for this machine; ``paper`` maps the
+    paper's per-episode schedule (see ``conf/algo/paper.yaml``)."""
+
+    name: str = "fast"
+    n_envs: int = 8
+    n_steps: int = 20
+    batch_size: int = 80
+    n_epochs: int = 10
+    learning_rate: float = 3e-4
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.01
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    initial_std: float = 0.3679
+    lstm_hidden_size: int = 128
+    vec_env: str = "subproc"
+
+
+@dataclass
+class TrainConf:
+    """Budget (episodes), checkpoints, online evaluation and the final evaluation."""
+
+    episodes: int = 2000
+    checkpoint_every: int = 200
+    eval_every: int = 10
+    eval_episodes: int = 1
+    final_eval_episodes: int = 100
+    progress: bool = True
+    torch_threads: int = 1
+
+
+@dataclass
+class Config:
+    """One experiment. ``seed`` stays untyped so the range sweeper can expand ``seed=0-4``."""
+
+    scenario: ScenarioConf = field(default_factory=ScenarioConf)
+    body: BodyConf = field(default_factory=BodyConf)
+    obs: ObsConf = field(default_factory=ObsConf)
+    motion: MotionConf = field(default_factory=MotionConf)
+    algo: AlgoConf = field(default_factory=AlgoConf)
+    train: TrainConf = field(default_factory=TrainConf)
+    noise: NoiseConf = field(default_factory=NoiseConf)
+    env: EnvConf = field(default_factory=EnvConf)
+    experiment: str = "default"
+    runs_root: str = "runs"
+    seed: Any = 0
+
+
+def register_configs() -> None:
+    """Store the schema under the name ``wam_schema`` (used by ``conf/config.yaml``)."""
+    ConfigStore.instance().store(name="wam_schema", node=Config)
+
+
+def _check(ok: bool, key: str, value: object, allowed: str) -> None:
+    if not ok:
+        raise ConfigError(f"{key}={value!r} is not allowed; allowed: {allowed}")
+
+
+def body_params(cfg: DictConfig) -> HumanoidParams:
+    """The humanoid of a config: its preset with the parameters set in ``cfg.body``."""
+    values = OmegaConf.to_container(cfg.body, resolve=True)
+    assert isinstance(values, dict)
+    name = values.pop("name")
+    _check(name in PRESETS, "body", name, ", ".join(PRESETS))
+    overrides = {k: v for k, v in values.items() if v is not None}
+    try:
+        return make_params(name, **overrides)
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+
+
+def validate(cfg: DictConfig) -> DictConfig:
+    """Check every range and choice; return the config with ``seed`` as an int."""
+    seed = cfg.seed
+    try:
+        seed_int = int(seed)
+        ok = str(seed_int) == str(seed).strip() and seed_int >= 0
+    except (TypeError, ValueError):
+        ok = False
+    _check(ok, "seed", seed, "a non-negative integer, or a range a-b in a sweep")
+    _check(cfg.scenario.name in ("upright", "horizontal"), "scenario", cfg.scenario.name,
+           "upright, horizontal")
+    _check(cfg.obs.name in ("wl", "w", "pos"), "obs", cfg.obs.name, "wl, w, pos")
+    _check(cfg.motion.name in MOTIONS, "motion", cfg.motion.name, ", ".join(MOTIONS))
+    _check(0.0 <= cfg.noise.sigma <= 1.0, "noise.sigma", cfg.noise.sigma, "0 <= sigma <= 1 (m)")
+    _check(0.0 <= cfg.motion.amplitude <= 0.5, "motion.amplitude", cfg.motion.amplitude,
+           "0 <= amplitude <= 0.5 (m)")
+    _check(cfg.motion.period > 0, "motion.period", cfg.motion.period, "> 0 (s)")
+    _check(cfg.train.episodes >= 1, "train.episodes", cfg.train.episodes, "an integer >= 1")
+    _check(cfg.train.checkpoint_every >= 1, "train.checkpoint_every",
+           cfg.train.checkpoint_every, ">= 1 episodes")
+    _check(cfg.train.eval_every >= 1, "train.eval_every", cfg.train.eval_every, ">= 1 episodes")
+    _check(cfg.train.eval_episodes >= 0, "train.eval_episodes", cfg.train.eval_episodes, ">= 0")
+    _check(cfg.train.final_eval_episodes >= 1, "train.final_eval_episodes",
+           cfg.train.final_eval_episodes, ">= 1")
+    _check(cfg.env.max_steps >= 1, "env.max_steps", cfg.env.max_steps, ">= 1")
+    _check(0 < cfg.env.action_scale <= 1, "env.action_scale", cfg.env.action_scale,
+           "0 < scale <= 1 (rad per unit action)")
+    _check(0 < cfg.env.controller_max_time <= 10, "env.controller_max_time",
+           cfg.env.controller_max_time, "0 < t <= 10 (s)")
+    a = cfg.algo
+    _check(a.n_envs >= 1, "algo.n_envs", a.n_envs, ">= 1")
+    _check(a.n_steps >= 1, "algo.n_steps", a.n_steps, ">= 1")
+    _check(1 <= a.batch_size <= a.n_envs * a.n_steps, "algo.batch_size", a.batch_size,
+           f"1 .. n_envs*n_steps = {a.n_envs * a.n_steps}")
+    _check(a.n_epochs >= 1, "algo.n_epochs", a.n_epochs, ">= 1")
+    _check(0 < a.learning_rate < 1, "algo.learning_rate", a.learning_rate, "0 < lr < 1")
+    _check(0 < a.gamma <= 1, "algo.gamma", a.gamma, "0 < gamma <= 1")
+    _check(a.initial_std > 0.01, "algo.initial_std", a.initial_std, "> 0.01")
+    _check(a.vec_env in ("subproc", "dummy"), "algo.vec_env", a.vec_env, "subproc, dummy")
+    body_params(cfg)
+    cfg = cfg.copy()
+    cfg.seed = seed_int
+    return cfg
+
+
+def run_name(cfg: DictConfig) -> str:
+    """The run's folder name below its experiment: ``<scenario>-<body>-<obs>-sigma<σ>``."""
+    return f"{cfg.scenario.name}-{cfg.body.name}-{cfg.obs.name}-sigma{float(cfg.noise.sigma)}"

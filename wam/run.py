@@ -1,0 +1,159 @@
+"""``python -m wam.run``: one training run (or a sweep with ``-m``), resumable.
+
+Writes ``runs/<experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/``: ``config.yaml``,
+``checkpoints/``, ``tb/`` (TensorBoard), ``episodes.csv``, ``online_eval.csv``,
+``final_model.zip`` and, last and atomically, ``summary.json``. A run directory with a
+``summary.json`` is complete and is skipped when the command is repeated; one without it
+resumes from its last checkpoint (after Ctrl-C, SIGTERM or kill -9).
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import hydra
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+from sb3_contrib import RecurrentPPO
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from wam.agents.callbacks import EPISODE_FIELDS, EVAL_FIELDS, TrainingMonitor, truncate_csv
+from wam.agents.factory import build_model, env_kwargs, make_vec_env
+from wam.agents.rollout import run_episodes
+from wam.config import ConfigError, register_configs, run_name, validate
+from wam.envs.holding import HoldingEnv
+from wam.provenance import git_commit, machine, versions, write_atomic, write_json
+
+ONLINE_EVAL_SEED = 10_000
+FINAL_EVAL_SEED = 1_000_000
+
+register_configs()
+
+
+def run_dir_of(cfg: DictConfig) -> Path:
+    """The stable, collision-free directory of a (validated) config."""
+    return Path(cfg.runs_root) / cfg.experiment / run_name(cfg) / f"seed={cfg.seed}"
+
+
+def latest_checkpoint(run_dir: Path) -> tuple[Path, dict[str, Any]] | None:
+    """The checkpoint named by ``checkpoints/state.json``, if it exists."""
+    state_path = run_dir / "checkpoints" / "state.json"
+    if not state_path.exists():
+        return None
+    state = json.loads(state_path.read_text())
+    path = run_dir / "checkpoints" / state["checkpoint"]
+    return (path, state) if path.exists() else None
+
+
+class _StopFlag:
+    """Turns SIGINT/SIGTERM into a polite request to stop after saving a checkpoint."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous = {s: signal.signal(s, self._handle) for s in (signal.SIGINT, signal.SIGTERM)}
+
+    def _handle(self, signum: int, frame: object) -> None:
+        self.requested = True
+
+    def restore(self) -> None:
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+
+    def __call__(self) -> bool:
+        return self.requested
+
+
+def train(cfg: DictConfig) -> dict[str, Any] | None:
+    """Train (or resume, or skip) the run of ``cfg``; return its summary, None if interrupted."""
+    run_dir = run_dir_of(cfg)
+    summary_path = run_dir / "summary.json"
+    if summary_path.exists():
+        print(f"complete already, skipped: {run_dir}")
+        return json.loads(summary_path.read_text())
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_atomic(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+    kwargs = env_kwargs(cfg)
+    resume = latest_checkpoint(run_dir)
+    done = resume[1]["episodes"] if resume else 0
+    wall_offset = resume[1]["wall_time"] if resume else 0.0
+    seed = int(cfg.seed)
+    venv = make_vec_env(kwargs, cfg.algo.n_envs, seed * 100_003 + done, cfg.algo.vec_env)
+    if resume:
+        model = RecurrentPPO.load(resume[0], env=venv, device="cpu")
+        for name, fields in (("episodes.csv", EPISODE_FIELDS), ("online_eval.csv", EVAL_FIELDS)):
+            truncate_csv(run_dir / name, fields, done)
+        print(f"resuming {run_dir} from episode {done}")
+    else:
+        model = build_model(cfg, venv, str(run_dir / "tb"))
+    eval_venv = DummyVecEnv([lambda: HoldingEnv(**kwargs)] * max(cfg.train.eval_episodes, 1))
+
+    def online_eval() -> tuple[float, float, int]:
+        records = run_episodes(model, eval_venv, ONLINE_EVAL_SEED, cfg.train.eval_episodes)
+        return (float(np.mean([r.linking[-1] for r in records])),
+                float(np.mean([r.success for r in records])), len(records))
+
+    stop = _StopFlag()
+    monitor = TrainingMonitor(
+        run_dir, cfg.train.episodes, done, cfg.train.checkpoint_every, cfg.train.eval_every,
+        online_eval if cfg.train.eval_episodes > 0 else None, wall_offset, stop,
+        cfg.train.progress)
+    remaining = (cfg.train.episodes - done) * cfg.env.max_steps
+    try:
+        if remaining > 0:
+            model.learn(total_timesteps=remaining, callback=monitor,
+                        reset_num_timesteps=not resume, tb_log_name="ppo")
+    finally:
+        stop.restore()
+    if monitor.stopped_early:
+        monitor.checkpoint()
+        venv.close()
+        print(f"interrupted at episode {monitor.rollout_start_episodes}; "
+              f"rerun the same command to resume: {run_dir}", file=sys.stderr)
+        return None
+    train_wall = monitor.wall_time() if remaining > 0 else wall_offset
+    monitor.rollout_start_episodes = cfg.train.episodes
+    monitor.checkpoint()
+    tmp = run_dir / ".final_model.zip"
+    model.save(tmp)
+    tmp.replace(run_dir / "final_model.zip")
+    t0 = time.perf_counter()
+    records = run_episodes(model, venv, FINAL_EVAL_SEED, cfg.train.final_eval_episodes)
+    venv.close()
+    summary = {
+        "scenario": cfg.scenario.name, "body": cfg.body.name, "obs": cfg.obs.name,
+        "sigma": float(cfg.noise.sigma), "seed": seed, "motion": cfg.motion.name,
+        "algo": cfg.algo.name, "episodes": int(cfg.train.episodes),
+        "timesteps": int(model.num_timesteps),
+        "success_rate": float(np.mean([r.success for r in records])),
+        "final_linking_mean": float(np.mean([r.linking[-1] for r in records])),
+        "final_eval_episodes": len(records), "wall_time_s": round(train_wall, 2),
+        "eval_wall_time_s": round(time.perf_counter() - t0, 2),
+        "command": " ".join(["python -m wam.run", *sys.argv[1:]]),
+        "git_commit": git_commit(), "machine": machine(), "versions": versions(),
+    }
+    write_json(summary_path, summary)
+    print(f"done: {run_dir}  success {summary['success_rate']:.0%} over {len(records)} "
+          f"deterministic episodes, mean final Γ {summary['final_linking_mean']:.2f}, "
+          f"{train_wall:.0f} s of training")
+    return summary
+
+
+@hydra.main(config_path="../conf", config_name="config", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    """Hydra entry point: validate, then train."""
+    try:
+        cfg = validate(cfg)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)
+    if train(cfg) is None:
+        sys.exit(130)
+
+
+if __name__ == "__main__":
+    main()
