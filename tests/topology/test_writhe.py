@@ -95,13 +95,20 @@ def test_closed_form_matches_quadrature():
     assert checked > 30  # the comparison was not trivially between zeros
 
 
+unit_box = arrays(np.float64, (4, 3), elements=st.floats(-1.0, 1.0))
+directions = arrays(np.float64, 3, elements=st.floats(-1.0, 1.0)).filter(
+    lambda v: np.linalg.norm(v) > 0.1
+)
+
+
 @PROPS
-@given(segment_pairs)
-def test_closed_form_matches_quadrature_property(pair):
-    a0, a1, b0, b1 = pair
+@given(unit_box, directions, st.floats(0.1, 10.0))
+def test_closed_form_matches_quadrature_property(box, direction, size):
+    # b's box is moved 5 units away: the segments are at least ~1.5 apart, the integrand smooth.
+    pair = box.copy()
+    pair[2:] += 5.0 * direction / np.linalg.norm(direction)
+    pair *= size
     assume(generic(pair))
-    dist = min(np.linalg.norm(p - q) for p in (a0, a1) for q in (b0, b1))
-    assume(dist > 0.5 * max(np.linalg.norm(a1 - a0), np.linalg.norm(b1 - b0)))
     assert abs(float(gli(*pair)) - quadrature_gli(*pair, nodes=160)) <= 1e-7
 
 
@@ -358,7 +365,11 @@ def test_writhe_matrix_accepts_lists_and_views(backend):
 @pytest.mark.parametrize(
     ("p", "q", "message"),
     [
-        (np.zeros((5, 2)), np.zeros((3, 3)), r"p must have shape \(n\+1, 3\) with n >= 1, got \(5, 2\)"),
+        (
+            np.zeros((5, 2)),
+            np.zeros((3, 3)),
+            r"p must have shape \(n\+1, 3\) with n >= 1, got \(5, 2\)",
+        ),
         (np.zeros((1, 3)), np.zeros((3, 3)), r"p must have shape \(n\+1, 3\).*got \(1, 3\)"),
         (np.zeros(3), np.zeros((3, 3)), r"p must have shape \(n\+1, 3\).*got \(3,\)"),
         (np.zeros((3, 3)), np.zeros((2, 3, 3)), r"q must have shape \(m\+1, 3\) with m >= 1"),

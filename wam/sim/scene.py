@@ -42,7 +42,7 @@ class Placement:
 
 
 DEFAULT_PLACEMENTS = {
-    "upright": Placement(x=0.55, y=0.0, z=1.15),
+    "upright": Placement(x=0.65, y=0.0, z=1.15),
     "horizontal": Placement(x=0.62, y=0.0, z=0.80),
 }
 

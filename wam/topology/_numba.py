@@ -3,8 +3,8 @@
 Same closed form and coplanarity test as ``wam.topology.writhe`` (see there), written as a
 loop over segment pairs with the dot products taken directly from the corner vectors. The two
 half angles are added as one complex product, ``atan2(T (d1 + d2), d1 d2 − T²)``, which is exact
-because the total half angle lies in ``(−π, π)``; the prepared input (centred, largest coordinate
-1) keeps the sixth-order terms far from overflow.
+because the total half angle lies in ``(−π, π)``; the prepared input (coordinates in (-1, 1))
+keeps the sixth-order terms far from overflow.
 """
 
 from __future__ import annotations

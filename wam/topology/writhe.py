@@ -19,10 +19,10 @@ with no arcsin, no normalised face normals and no separate sign test. Pairs with
 parallel, collinear, touching, sharing an endpoint, zero length) give exactly 0.
 
 ``writhe_matrix`` evaluates all segment pairs of two polylines at once. It shares the corner
-distances between neighbouring pairs, gets ``T`` from Plücker coordinates
-(``T = da·(b0×b1) + db·(a0×a1)``, one matrix product) and uses the polarisation identities
-``2(r r' + R·R') = (r + r')² − |R − R'|²``; inputs are first centred on ``p[0]`` and divided by
-their largest coordinate (GLI is translation and scale invariant), so nothing overflows. A numba
+distances between neighbouring pairs and uses the polarisation identities
+``2(r r' + R·R') = (r + r')² − |R − R'|²`` instead of separate dot products. Inputs are first
+scaled by a power of two into (-1, 1) (exact; GLI is scale invariant), so nothing overflows,
+and only coordinate differences enter, so the result does not depend on the origin. A numba
 kernel (``wam.topology._numba``) is used instead when numba is importable; the environment
 variable ``WAM_TOPOLOGY_BACKEND=numpy|numba|auto`` (default ``auto``) forces one.
 """
@@ -44,7 +44,11 @@ COPLANAR_TOL = 1e-10
 
 BACKEND_ENV = "WAM_TOPOLOGY_BACKEND"
 _INV_TWO_PI = 1.0 / (2.0 * math.pi)
-_ROLL = np.array([1, 2, 0, 1])  # rows y, z, x, y: cross products from two shifted views
+_EPS = np.zeros((3, 3, 3))
+_EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
+_EPS[0, 2, 1] = _EPS[2, 1, 0] = _EPS[1, 0, 2] = -1.0
+# (da @ _LEVI_CIVITA_X2).reshape(3, 3) @ db == 2 (da × db)
+_LEVI_CIVITA_X2 = np.ascontiguousarray(2.0 * _EPS.transpose(1, 0, 2).reshape(3, 9))
 
 Kernel = Callable[[NDArray[np.float64], int], NDArray[np.float64]]
 
@@ -107,40 +111,37 @@ def gli(a0: ArrayLike, a1: ArrayLike, b0: ArrayLike, b1: ArrayLike) -> NDArray[n
 
 
 def _prepare(p: ArrayLike, q: ArrayLike) -> tuple[NDArray[np.float64], int] | None:
-    """Stack ``p`` and ``q`` into one ``(n+m+2, 3)`` array centred on ``p[0]`` and divided by its
-    largest absolute coordinate. Returns ``(x, n)``, or None if all points coincide."""
+    """Stack ``p`` and ``q`` into one ``(n+m+2, 3)`` array scaled by a power of two into
+    ``(-1, 1)`` (exact, so every coordinate difference keeps full precision). Returns ``(x, n)``,
+    or None if all coordinates are zero."""
     p_ = _as_polyline(p, "p", "n")
     q_ = _as_polyline(q, "q", "m")
     x = np.concatenate((p_, q_))
-    x -= x[0]
-    amax = np.abs(x).max()
+    amax = float(np.abs(x).max())
     if not math.isfinite(amax):
         name = "p" if not np.isfinite(p_).all() else "q"
         raise ValueError(f"{name} must contain only finite values (no NaN or Inf)")
     if amax == 0.0:
         return None
-    x /= amax
+    np.ldexp(x, -math.frexp(amax)[1], out=x)
     return x, p_.shape[0] - 1
 
 
 def _writhe_numpy(x: NDArray[np.float64], n: int) -> NDArray[np.float64]:
-    """Writhe matrix ``(n, m)`` of the prepared stack ``x`` (p = ``x[:n+1]``, q = ``x[n+1:]``)."""
+    """Writhe matrix ``(n, m)`` of the prepared stack ``x`` (p = ``x[:n+1]``, q = ``x[n+1:]``).
+
+    Only coordinate differences enter, so the result does not depend on the origin.
+    """
     xt = np.ascontiguousarray(x.T)  # (3, N) component-major: contiguous (n+1, m+1) planes
     seg = x[1:] - x[:-1]  # segment vectors; row n (q[0] - p[n]) is unused
     len2 = np.einsum("ia,ia->i", seg, seg)
-    # Plücker coordinates (direction, moment = start × end) of every segment -> T by one matmul.
-    rolled = xt[_ROLL]
-    lo, hi = rolled[:3], rolled[1:]
-    plk = np.empty((9, x.shape[0] - 1))
-    plk[:3] = seg.T
-    np.subtract(lo[:, :-1] * hi[:, 1:], hi[:, :-1] * lo[:, 1:], out=plk[3:6])
-    plk[6:] = plk[:3]
-    t2 = plk[:6, :n].T @ plk[3:, n + 1 :]  # da·mb + ma·db = T
-    t2 += t2  # 2T, matching the doubled denominators below
     # Corner vectors R = p_k - q_l on the grid, their squared lengths and distances.
     d = xt[:, : n + 1, None] - xt[:, None, n + 1 :]  # (3, n+1, m+1)
     s = np.einsum("aij,aij->ij", d, d)
     r = np.sqrt(s)
+    # 2T = R1·(2 da × db): (n, 3, m) cross products from one batched matmul.
+    cross2 = (seg[:n] @ _LEVI_CIVITA_X2).reshape(n, 3, 3) @ seg[n + 1 :].T
+    t2 = np.einsum("aij,iaj->ij", d[:, :-1, :-1], cross2)
     g = np.einsum("aij,aij->ij", d[:, :-1, :-1], d[:, 1:, 1:])  # R1·R3
     g += g
     rv = r[:-1] + r[1:]  # r1 + r2 (left column), r4 + r3 (right column)

@@ -1,0 +1,18 @@
+# python -m wam.evaluate run_dir=runs/ablation/upright-standard-wl-sigma0.0/seed=0
+# run_dir may be one run or a folder of runs (every run with summary.json is evaluated).
+run_dir: null
+protocols: [success, floating, noise, pictures]
+batches: 5
+episodes: 100
+sigmas: [0.0, 0.1, 0.2, 0.3]
+n_envs: 8
+
+defaults:
+  - _self_
+  - override hydra/job_logging: stdout
+  - override hydra/hydra_logging: none
+
+hydra:
+  output_subdir: null
+  run:
+    dir: .

@@ -1,0 +1,204 @@
+"""``python -m wam.evaluate run_dir=...``: the paper's evaluation protocols for a trained run.
+
+Protocols (all with the deterministic policy, 10 steps, random placement in the square):
+- ``success`` (Table II): bodies standard / slim / stout, ``batches`` × ``episodes``, waves;
+  success = final Γ > Γ_ref. A horizontal run is scored on its own scenario (``horizontal``).
+- ``floating``: the fixed, tilted humanoid, same protocol.
+- ``noise`` (Fig. 8): σ ∈ ``sigmas`` on the standard body, Γ after every step.
+- ``pictures``: Fig. 4 matrices of one episode and rendered final holds (Fig. 7).
+Results go to ``<run_dir>/eval/`` (written atomically); ``run_dir`` may also be a folder of runs
+(every complete run below it is evaluated). Seeds are fixed, so results are deterministic.
+"""
+
+from __future__ import annotations
+
+import io
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import hydra
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig, OmegaConf
+from sb3_contrib import RecurrentPPO
+
+from wam.agents.factory import env_kwargs, make_vec_env
+from wam.agents.rollout import EpisodeRecord, run_episodes
+from wam.config import validate
+from wam.envs.holding import HoldingEnv
+from wam.provenance import git_commit, machine, write_atomic, write_json
+from wam.sim.motion import MotionParams
+
+PROTOCOLS = ("success", "floating", "noise", "pictures")
+SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
+
+
+def find_runs(path: Path) -> list[Path]:
+    """Complete run directories at or below ``path`` (those with ``summary.json``)."""
+    if (path / "summary.json").exists():
+        return [path]
+    return sorted(p.parent for p in path.rglob("summary.json") if ".sweeps" not in p.parts)
+
+
+def load_run(run_dir: Path) -> tuple[DictConfig, RecurrentPPO]:
+    """The validated config and the final policy of a run."""
+    cfg = validate(OmegaConf.load(run_dir / "config.yaml"))
+    model = RecurrentPPO.load(run_dir / "final_model.zip", device="cpu")
+    return cfg, model
+
+
+def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, first_seed: int,
+              n: int) -> list[EpisodeRecord]:
+    venv = make_vec_env(kwargs, min(n_envs, n), first_seed, "subproc" if n_envs > 1 else "dummy")
+    try:
+        return run_episodes(model, venv, first_seed, n)
+    finally:
+        venv.close()
+
+
+def success_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
+                     batches: int, episodes: int, n_envs: int) -> pd.DataFrame:
+    """Rows ``condition, batch, episode, final_linking, success`` for each condition."""
+    rows = []
+    for c, (condition, overrides) in enumerate(conditions.items()):
+        kwargs = env_kwargs(cfg, **overrides)
+        for b in range(batches):
+            seed = SUCCESS_SEED + 100_000 * c + 1000 * b
+            for k, r in enumerate(_episodes(model, kwargs, n_envs, seed, episodes)):
+                rows.append({"condition": condition, "batch": b, "episode": k,
+                             "final_linking": r.linking[-1], "success": int(r.success)})
+    return pd.DataFrame(rows)
+
+
+def noise_protocol(cfg: DictConfig, model: RecurrentPPO, sigmas: list[float], episodes: int,
+                   n_envs: int) -> pd.DataFrame:
+    """Rows ``sigma, episode, step, linking``: Γ after every step, per perception noise σ."""
+    rows = []
+    for sigma in sigmas:
+        kwargs = env_kwargs(cfg, noise_sigma=float(sigma), body="standard")
+        for k, r in enumerate(_episodes(model, kwargs, n_envs, NOISE_SEED, episodes)):
+            rows += [{"sigma": float(sigma), "episode": k, "step": t, "linking": g}
+                     for t, g in enumerate(r.linking)]
+    return pd.DataFrame(rows)
+
+
+def pictures(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
+             out: Path) -> dict[str, Any]:
+    """A rendered final hold per condition (``holds/<condition>.png``) and, for a W+L policy,
+    the Fig. 4 matrices of the first condition's episode (``matrices.npz``); returns the
+    ``holds.json`` content."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    holds: dict[str, Any] = {}
+    for condition, overrides in conditions.items():
+        kwargs = env_kwargs(cfg, **overrides)
+        env = HoldingEnv(**kwargs, render_mode="rgb_array")
+        obs, info = env.reset(seed=PICTURE_SEED, options={"offset": [0.0, 0.0]})
+        first, first_linking = obs, info["linking"]
+        states, start = None, np.ones(1, dtype=bool)
+        for _ in range(env.max_steps):
+            action, states = model.predict(obs, state=states, episode_start=start,
+                                           deterministic=True)
+            obs, _, terminated, _, info = env.step(action)
+            start = np.zeros(1, dtype=bool)
+            if terminated:
+                break
+        try:
+            image = env.render()
+        except Exception as err:  # no OpenGL on this machine: keep the numbers, skip the picture
+            print(f"warning: could not render {condition}: {err}", file=sys.stderr)
+            image = None
+        if image is not None:
+            buf = io.BytesIO()
+            plt.imsave(buf, image, format="png")
+            (out / "holds").mkdir(parents=True, exist_ok=True)
+            tmp = out / "holds" / f".{condition}.png.tmp"
+            tmp.write_bytes(buf.getvalue())
+            tmp.replace(out / "holds" / f"{condition}.png")
+            holds[condition] = {"linking": float(info["linking"]),
+                                "image": f"holds/{condition}.png"}
+        if condition == next(iter(conditions)) and cfg.obs.name == "wl":
+            buf = io.BytesIO()
+            np.savez(buf, writhe_first=first["writhe"], writhe_final=obs["writhe"],
+                     laplacian_first=first["laplacian"], laplacian_final=obs["laplacian"],
+                     linking_first=first_linking, linking_final=info["linking"])
+            tmp = out / ".matrices.npz.tmp"
+            tmp.write_bytes(buf.getvalue())
+            tmp.replace(out / "matrices.npz")
+        env.close()
+    return holds
+
+
+def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
+    """Run the selected protocols for one run; return its ``eval/`` folder."""
+    t0 = time.perf_counter()
+    cfg, model = load_run(run_dir)
+    out = run_dir / "eval"
+    out.mkdir(exist_ok=True)
+    protocols = list(ecfg.protocols)
+    if cfg.scenario.name == "horizontal":
+        conditions = {"horizontal": {}}
+    else:
+        conditions = {b: {"body": b, "motion": MotionParams(name="waves")}
+                      for b in ("standard", "slim", "stout")}
+    frames = []
+    if "success" in protocols:
+        frames.append(success_protocol(cfg, model, conditions, ecfg.batches, ecfg.episodes,
+                                       ecfg.n_envs))
+    if "floating" in protocols and cfg.scenario.name == "upright":
+        floating = {"floating": {"body": "standard", "motion": MotionParams(name="floating")}}
+        frames.append(success_protocol(cfg, model, floating, ecfg.batches, ecfg.episodes,
+                                       ecfg.n_envs))
+    if frames:
+        _write_csv(out / "success.csv", pd.concat(frames, ignore_index=True))
+    if "noise" in protocols and cfg.scenario.name == "upright":
+        _write_csv(out / "noise.csv", noise_protocol(cfg, model, list(ecfg.sigmas),
+                                                     ecfg.episodes, ecfg.n_envs))
+    if "pictures" in protocols:
+        shown = dict(conditions)
+        if cfg.scenario.name == "upright":
+            shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
+        write_json(out / "holds.json", pictures(cfg, model, shown, out))
+    write_json(out / "meta.json", {
+        "command": " ".join(["python -m wam.evaluate", *sys.argv[1:]]),
+        "protocols": protocols, "batches": ecfg.batches, "episodes": ecfg.episodes,
+        "git_commit": git_commit(), "machine": machine(),
+        "wall_time_s": round(time.perf_counter() - t0, 2),
+    })
+    return out
+
+
+def _write_csv(path: Path, frame: pd.DataFrame) -> None:
+    write_atomic(path, frame.to_csv(index=False))
+
+
+@hydra.main(config_path="../conf", config_name="evaluate", version_base="1.3")
+def main(ecfg: DictConfig) -> None:
+    """Hydra entry point: evaluate every complete run at or below ``run_dir``."""
+    bad = [p for p in ecfg.protocols if p not in PROTOCOLS]
+    if bad:
+        print(f"error: protocols={bad[0]!r} is not known; allowed: {', '.join(PROTOCOLS)}",
+              file=sys.stderr)
+        sys.exit(2)
+    if ecfg.run_dir is None or not Path(ecfg.run_dir).exists():
+        print(f"error: run_dir={ecfg.run_dir!r} does not exist; give a run directory or a "
+              f"folder of runs (e.g. run_dir=runs/ablation)", file=sys.stderr)
+        sys.exit(2)
+    runs = find_runs(Path(ecfg.run_dir))
+    if not runs:
+        print(f"error: no complete run (with summary.json) under {ecfg.run_dir}; train first: "
+              f"python -m wam.run", file=sys.stderr)
+        sys.exit(2)
+    for run in runs:
+        t = time.perf_counter()
+        out = evaluate_run(run, ecfg)
+        print(f"evaluated {run} in {time.perf_counter() - t:.0f} s -> {out}")
+
+
+if __name__ == "__main__":
+    main()
