@@ -118,34 +118,61 @@ def _wrist(p: HumanoidParams, side: float) -> np.ndarray:
     return _elbow(p, side) + p.forearm_length * direction / np.linalg.norm(direction)
 
 
-def skeleton_curves(p: HumanoidParams) -> dict[str, np.ndarray]:
-    """The paper's four humanoid curves in the body frame, ``(11, 3)`` each.
+KEYPOINTS = ("neck", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
+             "left_hip", "right_hip")
+ABOVE_SHOULDERS = 0.10
+BELOW_HIPS = 0.05
+SIDE_BEND = 0.15
+
+
+def body_keypoints(p: HumanoidParams) -> dict[str, np.ndarray]:
+    """The skeleton keypoints of a body in its own frame (the set ``wam.deploy`` accepts).
+
+    ``neck`` sits 0.10 m above the shoulder line; the hips 2 cm inside the torso's sides, so
+    the side curves stay inside the collision geometry and arms cannot pass through them.
+    """
+    half_sw, side_y, L = p.shoulder_width / 2, p.torso_width / 2 - 0.02, p.torso_length
+    return {
+        "neck": np.array([0.0, 0.0, ABOVE_SHOULDERS]),
+        "left_shoulder": np.array([0.0, half_sw, 0.0]),
+        "right_shoulder": np.array([0.0, -half_sw, 0.0]),
+        "left_elbow": _elbow(p, 1.0),
+        "right_elbow": _elbow(p, -1.0),
+        "left_hip": np.array([0.0, side_y, -L]),
+        "right_hip": np.array([0.0, -side_y, -L]),
+    }
+
+
+def curves_from_keypoints(kp: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The paper's four humanoid curves, ``(11, 3)`` each, from skeleton keypoints.
 
     ``h_arm`` runs left elbow → left shoulder → right shoulder → right elbow; ``h_c`` from the
-    neck down the torso centre; ``h_r``/``h_l`` through each shoulder and down that side of the
-    torso. The torso curves run 0.10 m above the shoulders to 0.05 m below the hips (slightly
-    longer than the torso) and stay 2 cm inside the collision geometry, so that arms touching
-    the body cannot pass through a curve.
+    neck down the torso centre to 5 cm below the hips; ``h_r``/``h_l`` from above each shoulder
+    through it and down that side of the torso (slightly longer than the torso). Works in any
+    frame: only differences of keypoints and the spine direction are used.
     """
-    half_sw = p.shoulder_width / 2
-    side_y = p.torso_width / 2 - 0.02
-    top, bottom = 0.10, -(p.torso_length + 0.05)
-    shoulder_l, shoulder_r = np.array([0, half_sw, 0.0]), np.array([0, -half_sw, 0.0])
-    h_arm = np.stack([_elbow(p, 1.0), shoulder_l, shoulder_r, _elbow(p, -1.0)])
-    h_c = np.array([[0.0, 0.0, top], [0.0, 0.0, bottom]])
+    ls, rs, lh, rh = kp["left_shoulder"], kp["right_shoulder"], kp["left_hip"], kp["right_hip"]
+    mid_shoulder, mid_hip = (ls + rs) / 2, (lh + rh) / 2
+    up = kp["neck"] - mid_shoulder
+    spine = mid_shoulder - mid_hip
+    length = float(np.linalg.norm(spine))
+    u = spine / max(length, 1e-9)
 
-    def side_curve(sign: float) -> np.ndarray:
-        return np.array(
-            [[0.0, sign * half_sw, top], [0.0, sign * half_sw, 0.0],
-             [0.0, sign * side_y, -0.15], [0.0, sign * side_y, bottom]]
-        )
+    def side(shoulder: np.ndarray, hip: np.ndarray) -> np.ndarray:
+        return resample_polyline(np.stack([
+            shoulder + up, shoulder, hip + (length - SIDE_BEND) * u, hip - BELOW_HIPS * u]))
 
     return {
-        "h_arm": resample_polyline(h_arm),
-        "h_c": resample_polyline(h_c),
-        "h_r": resample_polyline(side_curve(-1.0)),
-        "h_l": resample_polyline(side_curve(1.0)),
+        "h_arm": resample_polyline(np.stack([kp["left_elbow"], ls, rs, kp["right_elbow"]])),
+        "h_c": resample_polyline(np.stack([kp["neck"], mid_hip - BELOW_HIPS * u])),
+        "h_r": side(rs, rh),
+        "h_l": side(ls, lh),
     }
+
+
+def skeleton_curves(p: HumanoidParams) -> dict[str, np.ndarray]:
+    """The four humanoid curves of a body in its own frame (see ``curves_from_keypoints``)."""
+    return curves_from_keypoints(body_keypoints(p))
 
 
 def add_humanoid(spec: mujoco.MjSpec, p: HumanoidParams, name: str = "humanoid") -> mujoco.MjsBody:

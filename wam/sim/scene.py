@@ -20,6 +20,7 @@ from wam.sim.humanoid import (
     CURVE_SEGMENTS,
     HumanoidParams,
     add_humanoid,
+    body_keypoints,
     skeleton_curves,
 )
 from wam.sim.motion import AnchorMotion, MotionParams
@@ -109,6 +110,7 @@ class Scene:
         self.anchor_mocap = m.body_mocapid[m.body("anchor").id]
         free = m.joint("humanoid_free")
         self.h_qpos, self.h_qvel = m.jnt_qposadr[free.id], m.jnt_dofadr[free.id]
+        self.body_keypoints = body_keypoints(humanoid)
         curves = skeleton_curves(humanoid)
         self.body_curves = np.stack([curves[name] for name in CURVE_NAMES])
         self.robot_geoms = self._geoms_of_prefixes(("right_", "left_"))
@@ -183,6 +185,12 @@ class Scene:
         """World position and rotation matrix of the humanoid body frame."""
         b = self.humanoid_body
         return self.data.xpos[b].copy(), self.data.xmat[b].reshape(3, 3).copy()
+
+    def humanoid_keypoints(self) -> dict[str, np.ndarray]:
+        """The humanoid's skeleton keypoints in the world frame (what a perception system
+        would report)."""
+        pos, rot = self.humanoid_pose()
+        return {k: v @ rot.T + pos for k, v in self.body_keypoints.items()}
 
     def humanoid_curves(self) -> dict[str, np.ndarray]:
         """Humanoid skeleton curves in the world, ``(11, 3)`` each, keyed by curve name."""

@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 _INV_TWO_PI = 1.0 / (2.0 * math.pi)
+_TINY = float(np.finfo(np.float64).tiny)
 
 
 @njit(cache=True, nogil=True)
@@ -34,13 +35,13 @@ def writhe_kernel(x: np.ndarray, n: int, tol: float) -> np.ndarray:
         dx = x[c + 1, 0] - x[c, 0]
         dy = x[c + 1, 1] - x[c, 1]
         dz = x[c + 1, 2] - x[c, 2]
-        lb[j] = math.sqrt(dx * dx + dy * dy + dz * dz)
+        lb[j] = max(abs(dx), abs(dy), abs(dz))
     out = np.empty((n, m))
     for i in range(n):
         a0x, a0y, a0z = x[i, 0], x[i, 1], x[i, 2]
         a1x, a1y, a1z = x[i + 1, 0], x[i + 1, 1], x[i + 1, 2]
         dax, day, daz = a1x - a0x, a1y - a0y, a1z - a0z
-        la = math.sqrt(dax * dax + day * day + daz * daz)
+        la = max(abs(dax), abs(day), abs(daz))
         for j in range(m):
             c = n + 1 + j
             b0x, b0y, b0z = x[c, 0], x[c, 1], x[c, 2]
@@ -53,7 +54,7 @@ def writhe_kernel(x: np.ndarray, n: int, tol: float) -> np.ndarray:
                 + u1z * (dax * dby - day * dbx)
             )
             r1, r2, r3, r4 = r[i, j], r[i + 1, j], r[i + 1, j + 1], r[i, j + 1]
-            if abs(t) <= tol * la * lb[j] * (r1 + r2 + r3 + r4):
+            if abs(t) <= tol * la * lb[j] * (r1 + r2 + r3 + r4) + _TINY:
                 out[i, j] = 0.0
                 continue
             u2x, u2y, u2z = a1x - b0x, a1y - b0y, a1z - b0z

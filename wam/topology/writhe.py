@@ -15,8 +15,9 @@ the open half space ``sign(T)·n·x > 0`` (``n = da × db``), so ``|Ω| < 2π`` 
     GLI = (atan2(T, d1) + atan2(T, d2)) / (2π),     |GLI| < 1/2,
 
 with no arcsin, no normalised face normals and no separate sign test. Pairs with
-``|T| <= 1e-10 · |da| |db| (r1 + r2 + r3 + r4)`` (coplanar within a relative tolerance:
-parallel, collinear, touching, sharing an endpoint, zero length) give exactly 0.
+``|T| <= 1e-10 · |da|∞ |db|∞ (r1 + r2 + r3 + r4)`` (coplanar within a relative tolerance:
+parallel, collinear, touching, sharing an endpoint, zero length; max norms of the segment
+vectors, computed without squares, so tiny segments do not underflow) give exactly 0.
 
 ``writhe_matrix`` evaluates all segment pairs of two polylines at once. It shares the corner
 distances between neighbouring pairs and uses the polarisation identities
@@ -44,6 +45,7 @@ COPLANAR_TOL = 1e-10
 
 BACKEND_ENV = "WAM_TOPOLOGY_BACKEND"
 _INV_TWO_PI = 1.0 / (2.0 * math.pi)
+_TINY = float(np.finfo(np.float64).tiny)  # added to the threshold: underflowed T counts as 0
 _EPS = np.zeros((3, 3, 3))
 _EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
 _EPS[0, 2, 1] = _EPS[2, 1, 0] = _EPS[1, 0, 2] = -1.0
@@ -86,15 +88,18 @@ def gli(a0: ArrayLike, a1: ArrayLike, b0: ArrayLike, b1: ArrayLike) -> NDArray[n
         raise ValueError(
             f"a0, a1, b0, b1 must broadcast to a common shape (..., 3), got {shapes}"
         ) from None
+    amax = max((float(np.abs(a).max()) for a in arrays if a.size), default=0.0)
+    if amax > 0.0:  # exact power-of-two scaling into (-1, 1): differences cannot overflow
+        exponent = -math.frexp(amax)[1]
+        a0_, a1_, b0_, b1_ = (np.ldexp(a, exponent) for a in (a0_, a1_, b0_, b1_))
     corners = np.stack((a0_ - b0_, a1_ - b0_, a1_ - b1_, a0_ - b1_))  # R1..R4, (4, ..., 3)
-    norms = np.sqrt(np.einsum("k...a,k...a->k...", corners, corners))
-    scale = norms.sum(axis=0)  # r1 + r2 + r3 + r4; 0 only if all four points coincide
+    scale = np.abs(corners).max(axis=(0, -1))  # per pair; 0 only if all four points coincide
     safe = np.where(scale > 0.0, scale, 1.0)
-    u = corners / safe[..., None]  # scale-free: no overflow or underflow in the cubic terms
-    r1, r2, r3, r4 = norms / safe
+    u = corners / safe[..., None]  # largest component 1: no overflow or underflow
+    r1, r2, r3, r4 = np.sqrt(np.einsum("k...a,k...a->k...", u, u))
     u1, u2, u3, u4 = u
-    da = u2 - u1
-    db = u1 - u4
+    da = (a1_ - a0_) / safe[..., None]  # direct differences: exact to rounding even when tiny
+    db = (b1_ - b0_) / safe[..., None]
     t = np.einsum("...a,...a->...", u1, np.cross(da, db))
 
     def dot(x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -103,9 +108,9 @@ def gli(a0: ArrayLike, a1: ArrayLike, b0: ArrayLike, b1: ArrayLike) -> NDArray[n
     d13 = dot(u1, u3)
     d1 = r1 * r2 * r3 + dot(u1, u2) * r3 + d13 * r2 + dot(u2, u3) * r1
     d2 = r1 * r3 * r4 + d13 * r4 + dot(u1, u4) * r3 + dot(u3, u4) * r1
-    la = np.sqrt(dot(da, da))
-    lb = np.sqrt(dot(db, db))
-    coplanar = np.abs(t) <= COPLANAR_TOL * la * lb * (r1 + r2 + r3 + r4)
+    la = np.abs(da).max(axis=-1)  # max norms: no squares, so no underflow for tiny segments
+    lb = np.abs(db).max(axis=-1)
+    coplanar = np.abs(t) <= COPLANAR_TOL * la * lb * (r1 + r2 + r3 + r4) + _TINY
     value = (np.arctan2(t, d1) + np.arctan2(t, d2)) * _INV_TWO_PI
     return np.where(coplanar, 0.0, value)
 
@@ -158,9 +163,10 @@ def _writhe_numpy(x: NDArray[np.float64], n: int) -> NDArray[np.float64]:
     d2 += r3 * wh[:-1]
     out = np.arctan2(t2, d1)
     out += np.arctan2(t2, d2)
-    seg_len = np.sqrt(len2)
-    thr = (seg_len[:n, None] * (2.0 * COPLANAR_TOL)) * seg_len[n + 1 :]
+    seg_max = np.abs(seg).max(axis=1)  # max norms, as in gli
+    thr = (seg_max[:n, None] * (2.0 * COPLANAR_TOL)) * seg_max[n + 1 :]
     thr *= rv[:, :-1] + rv[:, 1:]
+    thr += _TINY
     out[np.abs(t2) <= thr] = 0.0
     out *= _INV_TWO_PI
     return out
