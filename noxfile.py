@@ -53,3 +53,29 @@ def bench(session: nox.Session) -> None:
     for script in sorted(os.listdir("benchmarks")):
         if script.startswith("bench_") and script.endswith(".py"):
             session.run("python", f"benchmarks/{script}", env=ENV)
+
+
+@nox.session
+def report(session: nox.Session) -> None:
+    """Regenerate reports/ (figures, tables, results.json, README) from the committed runs in
+    reports/runs, or from another runs root given as ``-- --runs DIR``."""
+    _install(session)
+    args = session.posargs or ["--runs", "reports/runs"]
+    session.run("python", "-m", "wam.report", *args, "--out", "reports", env=ENV)
+
+
+@nox.session
+def reproduce(session: nox.Session) -> None:
+    """The whole chain from scratch: training sweep, evaluations, report, with stage timings.
+    ``nox -s reproduce -- preset=smoke`` runs it on a tiny budget in a scratch folder."""
+    _install(session)
+    session.run("python", "-m", "wam.reproduce", *session.posargs, env=ENV)
+
+
+@nox.session
+def check_tables(session: nox.Session) -> None:
+    """CI reproduction: re-evaluate the committed policies and compare with reports/results.json,
+    then run the smoke chain end to end."""
+    _install(session)
+    session.run("python", "-m", "wam.reproduce", "--check", env=ENV)
+    session.run("python", "-m", "wam.reproduce", "preset=smoke", env=ENV)

@@ -72,7 +72,7 @@ def opengl() -> Iterator[None]:
     """Skip rendering tests when no OpenGL context can be made."""
     try:
         renderer = mujoco.Renderer(mujoco.MjModel.from_xml_string("<mujoco/>"), 32, 32)
-    except Exception as exc:  # noqa: BLE001 - any GL failure means "cannot render here"
+    except Exception as exc:  # any GL failure means "cannot render here"
         pytest.skip(f"no OpenGL available: {exc}")
     renderer.close()
     yield
@@ -370,7 +370,8 @@ def test_still_motion_keeps_anchor_height(scenario: str) -> None:
     assert heights == [DEFAULT_PLACEMENTS[scenario].z] * len(heights)
     motion = env.scene.anchor_motion
     assert {float(motion.position(t)[2]) for t in np.linspace(0.0, 8.0, 50)} == {heights[0]}
-    assert z_axis_tilt(env) < 1e-6 or scenario == "horizontal"
+    if scenario == "upright":
+        assert z_axis_tilt(env) < 1e-9
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS)
@@ -414,12 +415,12 @@ def test_render_rgb_array_to_png(scenario: str, tmp_path: Any) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    env = HoldingEnv(scenario=scenario, render_mode="rgb_array", render_size=(240, 320))
+    env = HoldingEnv(scenario=scenario, render_mode="rgb_array")
     env.reset(seed=0)
     env.step(random_actions(0, 1)[0])
     image = env.render()
     env.close()
-    assert image.shape == (240, 320, 3) and image.dtype == np.uint8
+    assert image.shape == (480, 640, 3) and image.dtype == np.uint8
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 100
     path = tmp_path / f"{scenario}.png"
     plt.imsave(path, image)
@@ -427,7 +428,7 @@ def test_render_rgb_array_to_png(scenario: str, tmp_path: Any) -> None:
         plt.imsave("/tmp/env_render.png", image)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     back = plt.imread(path)
-    assert back.shape[:2] == (240, 320)
+    assert back.shape[:2] == (480, 640)
 
 
 # --- robustness --------------------------------------------------------------------------------

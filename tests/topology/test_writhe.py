@@ -37,12 +37,38 @@ def triple(pair: np.ndarray) -> float:
     return float(np.cross(a1 - a0, b1 - b0) @ (a0 - b0))
 
 
+def segment_distance(a0, a1, b0, b1) -> float:
+    """Exact distance between two segments (minimum over the clamped closest-point candidates)."""
+
+    def point_segment(x, p0, p1):
+        d = p1 - p0
+        t = 0.0 if not d.any() else np.clip((x - p0) @ d / (d @ d), 0.0, 1.0)
+        return float(np.linalg.norm(x - (p0 + t * d)))
+
+    best = min(point_segment(a0, b0, b1), point_segment(a1, b0, b1),
+               point_segment(b0, a0, a1), point_segment(b1, a0, a1))
+    da, db, r = a1 - a0, b1 - b0, a0 - b0
+    a, b, c, d, e = da @ da, da @ db, db @ db, da @ r, db @ r
+    den = a * c - b * b
+    if den > 1e-12 * a * c:  # interior-interior closest points of non-parallel lines
+        s, t = (b * e - c * d) / den, (a * e - b * d) / den
+        if 0.0 <= s <= 1.0 and 0.0 <= t <= 1.0:
+            best = min(best, float(np.linalg.norm(r + s * da - t * db)))
+    return best
+
+
 def generic(pair: np.ndarray) -> bool:
-    """Clearly non-coplanar (far from the exact-zero tolerance), and not nearly intersecting."""
+    """Well-conditioned pair: clearly non-coplanar (far from the exact-zero tolerance) and not
+    nearly touching (the GLI jumps where segments touch, so rounding matters near there)."""
     a0, a1, b0, b1 = pair
     la, lb = np.linalg.norm(a1 - a0), np.linalg.norm(b1 - b0)
     scale = sum(np.linalg.norm(c) for c in (a0 - b0, a1 - b0, a1 - b1, a0 - b1))
-    return la > 1e-3 and lb > 1e-3 and abs(triple(pair)) > 1e-4 * la * lb * scale
+    return (
+        la > 1e-3
+        and lb > 1e-3
+        and abs(triple(pair)) > 1e-4 * la * lb * scale
+        and segment_distance(a0, a1, b0, b1) > 1e-2 * max(la, lb)
+    )
 
 
 def ring(center, u, v, n: int = 64, phase: float = np.pi / 64) -> np.ndarray:
@@ -225,11 +251,20 @@ def test_mirror_flips_sign(pair, axis):
 def test_swap_symmetry_and_reversal(pair):
     a0, a1, b0, b1 = pair
     value = float(gli(a0, a1, b0, b1))
-    assert float(gli(b0, b1, a0, a1)) == pytest.approx(value, abs=1e-12)
+    swapped = float(gli(b0, b1, a0, a1))
+    assert (value == 0.0) == (swapped == 0.0)  # the coplanarity test is swap symmetric
     if generic(pair):
+        assert swapped == pytest.approx(value, abs=1e-12)
         assert float(gli(a1, a0, b0, b1)) == pytest.approx(-value, abs=1e-12)
         assert float(gli(a0, a1, b1, b0)) == pytest.approx(-value, abs=1e-12)
         assert float(gli(a1, a0, b1, b0)) == pytest.approx(value, abs=1e-12)
+
+
+def test_segment_distance_helper():
+    x, y, z = np.eye(3)
+    assert segment_distance(-x, x, z - y, z + y) == pytest.approx(1.0)  # skew, interior
+    assert segment_distance(0 * x, x, 2 * x, 3 * x) == pytest.approx(1.0)  # collinear gap
+    assert segment_distance(0 * x, x, x + y, x + 2 * y) == pytest.approx(1.0)  # endpoint
 
 
 @PROPS
@@ -255,9 +290,10 @@ def test_writhe_matrix_rigid_motion_and_transpose(p, q, seed):
     w = writhe_matrix(p, q)
     rot = Rotation.random(random_state=seed).as_matrix()
     moved = writhe_matrix(p @ rot.T + 3.0, q @ rot.T + 3.0)
-    diff = np.abs(moved - w)
-    # Pairs right at the coplanarity threshold may flip to exactly 0; generic ones agree.
-    assert np.count_nonzero(diff > 1e-8) <= np.count_nonzero((w == 0) | (moved == 0))
+    for i in range(4):
+        for j in range(3):
+            if generic(np.stack((p[i], p[i + 1], q[j], q[j + 1]))):
+                assert moved[i, j] == pytest.approx(w[i, j], abs=1e-9)
     np.testing.assert_allclose(writhe_matrix(q, p), w.T, atol=1e-12)
 
 

@@ -1,7 +1,7 @@
 """A scripted reference hold (no learning): the calibration yardstick of the scene.
 
 The hold pose was found by a search over mirrored joint angles maximising the kinematic Γ_U of
-the standard body at the centre of the placement square without any penetration (Γ_U = 2.00).
+the standard body at the centre of the placement square without any penetration (Γ_U = 2.14 at x = 0.65 m).
 The script opens the arms wide (s0 turned outward) while rolling the forearms into place, then
 closes them around the chest under the humanoid's raised arms. It issues ordinary actions, so it
 is bound by the same action scale and controller as a learned policy.
@@ -13,8 +13,8 @@ import numpy as np
 
 from wam.sim.baxter import mirror_arm
 
-HOLD_RIGHT = np.array([0.364, 1.003, 2.15, 1.093, 0.2, 1.386, -0.297])
-OPEN_S0 = 0.5
+HOLD_RIGHT = np.array([0.499, 0.788, 2.146, 0.667, 0.286, 1.681, 0.231])
+OPEN_S0 = 0.3
 
 
 def hold_pose() -> np.ndarray:

@@ -1,0 +1,13 @@
+# The horizontal scenario (cradle lift): a W+L policy trained on the horizontal humanoid.
+#   python -m wam.run --config-dir sweeps --config-name horizontal -m
+defaults:
+  - config
+  - override scenario: horizontal
+  - _self_
+
+experiment: horizontal
+
+hydra:
+  sweeper:
+    params:
+      seed: "0"

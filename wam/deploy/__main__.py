@@ -1,0 +1,87 @@
+"""``python -m wam.deploy --policy RUN_DIR_OR_ZIP [--config CONFIG]``: a JSON-lines controller.
+
+Each stdin line is ``{"joint_angles": {...} or [...14], "skeleton": {"neck": [x, y, z], ...}}``
+(keypoints in Baxter's base frame, metres), optionally with ``"reset": true`` to start a new
+episode with that step. Each good line gives one stdout line ``{"joint_targets": {...}}``
+(flushed); a bad line gives ``error: line N: <reason>`` on stderr and the stream goes on. Blank
+lines are skipped. Exit code at EOF: 0 if some line succeeded (or there was none), 1 if every
+line failed; 2 for bad arguments or a policy that cannot be loaded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import IO, Any
+
+from wam.deploy.controller import HoldingController
+
+FIELDS = ("joint_angles", "skeleton", "reset")
+
+
+def _one_line(text: object) -> str:
+    return " ".join(str(text).split())
+
+
+def handle_line(controller: HoldingController, line: str) -> dict[str, Any]:
+    """The reply to one request line; ``ValueError`` with the reason if the line is bad."""
+    try:
+        request = json.loads(line)
+    except json.JSONDecodeError as err:
+        raise ValueError(f"invalid JSON: {err}") from None
+    if not isinstance(request, dict):
+        raise ValueError(f"expected a JSON object with {', '.join(FIELDS[:2])}, "
+                         f"got {type(request).__name__}")
+    unknown = [k for k in request if k not in FIELDS]
+    if unknown:
+        raise ValueError(f"unknown field {unknown[0]!r}; allowed: {', '.join(FIELDS)}")
+    for key in FIELDS[:2]:
+        if key not in request:
+            raise ValueError(f"missing field {key!r}; required: {', '.join(FIELDS[:2])}")
+    reset = request.get("reset", False)
+    if not isinstance(reset, bool):
+        raise ValueError(f"reset={reset!r} is not allowed; allowed: true, false")
+    targets = controller.step(request["joint_angles"], request["skeleton"], reset=reset)
+    return {"joint_targets": targets}
+
+
+def serve(controller: HoldingController, lines: IO[str], out: IO[str], err: IO[str]) -> int:
+    """Answer every line of ``lines``; the exit code (see the module docstring)."""
+    ok = failed = 0
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            reply = handle_line(controller, line)
+        except (ValueError, RuntimeError) as error:
+            failed += 1
+            print(f"error: line {number}: {_one_line(error)}", file=err, flush=True)
+            continue
+        ok += 1
+        print(json.dumps(reply), file=out, flush=True)
+    return 1 if failed and not ok else 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Parse the arguments, load the policy, serve stdin."""
+    parser = argparse.ArgumentParser(
+        prog="python -m wam.deploy",
+        description="Joint targets for Baxter from a trained holding policy: JSON lines on "
+                    "stdin (joint_angles, skeleton in the base frame), JSON lines on stdout.")
+    parser.add_argument("--policy", required=True,
+                        help="a run directory (final_model.zip + config.yaml) or a .zip")
+    parser.add_argument("--config", default=None,
+                        help="the run's config.yaml (default: the one beside the policy)")
+    args = parser.parse_args(argv)
+    try:
+        controller = HoldingController.load(args.policy, args.config)
+    except (OSError, ValueError) as error:
+        print(f"error: {_one_line(error)}", file=sys.stderr)
+        return 2
+    return serve(controller, sys.stdin, sys.stdout, sys.stderr)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

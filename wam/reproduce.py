@@ -1,0 +1,158 @@
+"""``python -m wam.reproduce``: the whole chain — train, evaluate, publish, report — timed.
+
+Presets:
+- ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), a horizontal policy,
+  every evaluation protocol on the W+L seed-0 policy and the horizontal policy, then the
+  compact results are published into ``reports/runs`` and the report is written to ``reports/``.
+- ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
+``--check`` regenerates the tables from the committed policies in ``reports/runs`` and fails
+when they differ from the committed ``reports/results.json`` beyond the stated tolerance.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+REPORTS = ROOT / "reports"
+PUBLISHED = REPORTS / "runs"
+EVAL_RUNS = ("ablation/upright-standard-wl-sigma0.0/seed=0",
+             "horizontal/horizontal-standard-wl-sigma0.0/seed=0")
+RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
+SUCCESS_TOLERANCE_PCT = 0.5
+LINKING_TOLERANCE = 1e-3
+
+SMOKE_TRAIN = ["train=smoke", "algo.n_envs=2", "algo.n_steps=10", "algo.batch_size=20",
+               "algo.n_epochs=2", "train.final_eval_episodes=4"]
+SMOKE_EVAL = ["batches=1", "episodes=4", "n_envs=2"]
+
+
+def _run(stage: str, args: list[str], timings: dict[str, float]) -> None:
+    """Run one stage as a subprocess from the repo root; stop the chain if it fails."""
+    t0 = time.perf_counter()
+    print(f"[reproduce] {stage}: {' '.join(args)}", flush=True)
+    result = subprocess.run([sys.executable, *args], cwd=ROOT)
+    timings[stage] = timings.get(stage, 0.0) + time.perf_counter() - t0
+    if result.returncode != 0:
+        raise SystemExit(f"[reproduce] stage {stage!r} failed with exit code {result.returncode}")
+
+
+def publish(runs: Path, dest: Path) -> None:
+    """Copy the compact results of every complete run into ``dest`` (policies only where an
+    evaluation needs them), replacing what was there."""
+    tmp = dest.with_name(dest.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    for summary in sorted(runs.rglob("summary.json")):
+        run = summary.parent
+        if ".sweeps" in run.parts:
+            continue
+        out = tmp / run.relative_to(runs)
+        out.mkdir(parents=True)
+        for name in RUN_FILES:
+            if (run / name).exists():
+                shutil.copy2(run / name, out / name)
+        if (run / "eval").exists():
+            shutil.copytree(run / "eval", out / "eval")
+            shutil.copy2(run / "final_model.zip", out / "final_model.zip")
+    shutil.rmtree(dest, ignore_errors=True)
+    tmp.rename(dest)
+
+
+def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
+    """Train, evaluate, (publish,) report; return the wall time of each stage."""
+    timings: dict[str, float] = {}
+    extra = [f"runs_root={runs}"] + (SMOKE_TRAIN if preset == "smoke" else [])
+    _run("train ablation", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
+                            "ablation", "-m", *extra], timings)
+    _run("train horizontal", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
+                              "horizontal", "-m", *extra], timings)
+    eval_extra = SMOKE_EVAL if preset == "smoke" else []
+    for rel in EVAL_RUNS:
+        _run("evaluate", ["-m", "wam.evaluate", f"run_dir={runs / rel}", *eval_extra], timings)
+    report_runs = runs
+    if preset == "full":
+        publish(runs, PUBLISHED)
+        report_runs = PUBLISHED
+    _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)
+    return timings
+
+
+def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
+    """Re-evaluate the committed policies and compare the tables with ``reports/results.json``."""
+    committed = json.loads((REPORTS / "results.json").read_text())
+    timings: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        runs = Path(tmp) / "runs"
+        shutil.copytree(PUBLISHED, runs)
+        for rel in EVAL_RUNS:
+            if (runs / rel / "final_model.zip").exists():
+                shutil.rmtree(runs / rel / "eval")
+                _run("evaluate", ["-m", "wam.evaluate", f"run_dir={runs / rel}"], timings)
+        _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
+             timings)
+        fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())
+    problems = compare(committed, fresh, tolerance_pct)
+    for line in problems:
+        print(f"[check] {line}")
+    print(f"[check] {'FAILED' if problems else 'tables reproduced'} "
+          f"(tolerance: success ±{tolerance_pct} pp, Γ ±{LINKING_TOLERANCE}); "
+          f"{sum(timings.values()):.0f} s")
+    return 1 if problems else 0
+
+
+def compare(committed: dict, fresh: dict, tolerance_pct: float) -> list[str]:
+    """Differences between two results.json tables beyond the tolerances."""
+    problems = []
+    for condition, ref in (committed.get("success") or {}).items():
+        new = (fresh.get("success") or {}).get(condition)
+        if ref is None:
+            continue
+        if new is None:
+            problems.append(f"success[{condition}] missing in the fresh tables")
+        elif abs(new["mean"] - ref["mean"]) > tolerance_pct:
+            problems.append(f"success[{condition}] {new['mean']:.2f} vs {ref['mean']:.2f}")
+    for sigma, ref in (committed.get("noise") or {}).items():
+        new = (fresh.get("noise") or {}).get(sigma)
+        if ref is None:
+            continue
+        if new is None or len(new) != len(ref):
+            problems.append(f"noise[{sigma}] missing or of another length")
+            continue
+        worst = max(abs(a - b) for a, b in zip(new, ref, strict=True))
+        if worst > LINKING_TOLERANCE:
+            problems.append(f"noise[{sigma}] differs by {worst:.4f}")
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    """CLI: ``--preset full|smoke`` (``preset=smoke`` also accepted) or ``--check``."""
+    argv = [f"--{a}" if a.startswith("preset=") else a for a in (argv or sys.argv[1:])]
+    parser = argparse.ArgumentParser(prog="python -m wam.reproduce", description=__doc__)
+    parser.add_argument("--preset", choices=("full", "smoke"), default="full")
+    parser.add_argument("--runs", type=Path, default=None, help="runs root (default: runs/)")
+    parser.add_argument("--check", action="store_true", help="reproduce the committed tables")
+    args = parser.parse_args(argv)
+    if args.check:
+        return check()
+    if args.preset == "smoke":
+        scratch = Path(tempfile.mkdtemp(prefix="wam-smoke-"))
+        runs, out = args.runs or scratch / "runs", scratch / "reports"
+    else:
+        runs, out = args.runs or ROOT / "runs", REPORTS
+    t0 = time.perf_counter()
+    timings = chain(args.preset, runs, out)
+    for stage, seconds in timings.items():
+        print(f"[reproduce] {stage:18s} {seconds:8.1f} s")
+    print(f"[reproduce] total              {time.perf_counter() - t0:8.1f} s -> {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
