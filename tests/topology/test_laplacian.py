@@ -72,8 +72,8 @@ def test_cube_contains_all_twelve_cube_edges():
     cube_edges = {(i, j) for i, j in itertools.combinations(range(8), 2)
                   if np.abs(cube[i] - cube[j]).sum() == 1.0}
     assert len(cube_edges) == 12 and cube_edges <= edges
-    assert not any(np.abs(cube[i] - cube[j]).sum() == 3.0 and (i, j) in edges
-                   for i, j in edges) or len(edges) <= 19
+    assert len(edges) <= 12 + 6 + 1  # plus face diagonals and at most one body diagonal
+    np.testing.assert_array_equal(delaunay_edges(cube), delaunay_edges(cube.copy()))
 
 
 def test_edges_match_scipy_and_are_deterministic():
@@ -92,6 +92,14 @@ def test_dense_and_sorting_deduplication_agree(monkeypatch):
     np.testing.assert_array_equal(delaunay_edges(pts), dense)
     assert laplacian_coordinates(pts) == pytest.approx(
         reference_laplacian(pts, dense), abs=1e-12)
+
+
+@pytest.mark.parametrize("dense_max", [0, 2048])
+def test_edge_canonicalisation_drops_self_loops_and_repeats(monkeypatch, dense_max):
+    monkeypatch.setattr(lap_mod, "_DENSE_MAX", dense_max)
+    a = np.array([2, 0, 1, 3, 3, 1], dtype=np.int64)
+    b = np.array([2, 1, 0, 1, 3, 3], dtype=np.int64)
+    assert lap_mod._unique_edges(a, b, 4).tolist() == [[0, 1], [1, 3]]
 
 
 def test_38_points_with_22_coplanar_use_3d_delaunay(monkeypatch):
@@ -169,25 +177,28 @@ def test_four_coplanar_points():
 
 
 def test_duplicates_share_their_representatives_edges():
-    pts = np.random.default_rng(6).normal(size=(12, 3))
-    with_dups = np.concatenate((pts, pts[[3, 7, 3]]))  # 12 and 14 copy 3, 13 copies 7
+    pts = np.random.default_rng(6).normal(size=(40, 3))
+    with_dups = np.concatenate((pts, pts[[3, 7, 3]]))  # 40 and 42 copy 3, 41 copies 7
     edges = delaunay_edges(with_dups)
-    assert_valid_edges(edges, 15)
+    assert_valid_edges(edges, 43)
     pairs = {tuple(e) for e in edges.tolist()}
-    nbrs = {k: {b for a, b in pairs if a == k} | {a for a, b in pairs if b == k} for k in range(15)}
+    nbrs = {k: {b for a, b in pairs if a == k} | {a for a, b in pairs if b == k}
+            for k in range(43)}
     base = {tuple(e) for e in delaunay_edges(pts).tolist()}
-    for group, rep in (({3, 12, 14}, 3), ({7, 13}, 7)):
+    copies = {3: {3, 40, 42}, 7: {7, 41}}
+    for rep, group in copies.items():
         outside = {k: nbrs[k] - group for k in group}
         assert all(v == outside[rep] for v in outside.values())  # every copy: the same edges
-        assert outside[rep] == {b for a, b in base if a == rep} | {a for a, b in base if b == rep}
+        base_nbrs = {b for a, b in base if a == rep} | {a for a, b in base if b == rep}
+        assert outside[rep] == set().union(*(copies.get(x, {x}) for x in base_nbrs))
         inside = {(a, b) for a, b in pairs if a in group and b in group}
         assert len(inside) >= len(group) - 1  # copies are joined to each other
     delta = laplacian_coordinates(with_dups)
     assert np.isfinite(delta).all()
-    np.testing.assert_allclose(delta[[12, 14]], delta[[3, 3]], atol=1e-12)
-    np.testing.assert_allclose(delta[13], delta[7], atol=1e-12)
+    np.testing.assert_allclose(delta[[40, 42]], delta[[3, 3]], atol=1e-12)
+    np.testing.assert_allclose(delta[41], delta[7], atol=1e-12)
     np.testing.assert_allclose(delta, reference_laplacian(with_dups, edges), atol=1e-12)
-    untouched = [k for k in range(12) if not nbrs[k] & {3, 7, 12, 13, 14}]
+    untouched = [k for k in range(40) if not nbrs[k] & {3, 7, 40, 41, 42}]
     assert untouched
     np.testing.assert_allclose(delta[untouched], laplacian_coordinates(pts)[untouched],
                                atol=1e-12)
@@ -243,7 +254,7 @@ def test_symmetric_star_centre_is_zero():
     assert np.abs(laplacian_coordinates(pts, star)[0]).max() < 1e-15
     assert np.abs(laplacian_coordinates(pts)[0]).max() < 1e-14  # Delaunay: octahedron + centre
     lopsided = pts.copy()
-    lopsided[1] += [2.5, 0, 0]  # one arm twice as long: the centre moves off the weighted mean
+    lopsided[1] = pts[0] + [2.0, 2.0, 0]  # δ_centre = mean of the unit vectors to neighbours
     assert np.abs(laplacian_coordinates(lopsided, star)[0]).max() > 0.1
 
 

@@ -44,7 +44,7 @@ class Placement:
 
 DEFAULT_PLACEMENTS = {
     "upright": Placement(x=0.65, y=0.0, z=1.15),
-    "horizontal": Placement(x=0.62, y=0.0, z=0.80),
+    "horizontal": Placement(x=0.60, y=-0.26, z=0.95),
 }
 
 

@@ -2,16 +2,18 @@
 
 ``laplacian_coordinates`` gives every point its offset from the inverse-distance weighted mean
 of its graph neighbours, ``δ_i = p_i − Σ_j α_ij p_j`` with
-``α_ij = (1/|p_j − p_i|) / Σ_k (1/|p_k − p_i|)``, computed as ``−Σ_j α_ij (p_j − p_i)`` (only
-differences, so exactly translation invariant) with one ``np.bincount`` over the edges.
+``α_ij = (1/|p_j − p_i|) / Σ_k (1/|p_k − p_i|)``, computed as ``Σ_j α_ij (p_i − p_j)`` (only
+differences, so translation invariant to rounding) with one ``np.bincount`` over the edges.
 
 The graph is the 3-D Delaunay tetrahedralisation (qhull, default options, no joggle). Points
 that qhull leaves out of every tetrahedron (duplicates and points within its precision of
-another) are attached to their nearest triangulated point: they get an edge to it and copies of
-its edges. When qhull cannot triangulate in 3-D (all points coplanar or collinear, fewer than
-five points in degenerate position) the fallback is deterministic: merge exact duplicates,
-project the distinct points on their principal affine subspace (SVD) and triangulate in 2-D, or
-chain them along the line in 1-D, then attach the duplicates as above. Zero-length edges
+another) are attached to their nearest triangulated point as copies of it: they get an edge to
+it and all its edges (to every copy of the other end), so all copies have the same neighbours
+and the same δ, and a neighbour of a duplicated point counts each copy. When qhull cannot
+triangulate in 3-D (all points coplanar or collinear, fewer than five points in degenerate
+position) the fallback is deterministic: merge exact duplicates, project the distinct points on
+their principal affine subspace (SVD) and triangulate in 2-D, or chain them along the line in
+1-D, then attach the duplicates as above. Zero-length edges
 (shorter than ``1e-12`` times the longest edge) carry no weight; a point without any other
 neighbour gets ``δ = 0``.
 """
@@ -78,19 +80,22 @@ def _unique_edges(a: NDArray[np.int64], b: NDArray[np.int64], n: int) -> NDArray
 def _attach(
     edges: NDArray[np.int64], extra: NDArray[np.int64], reps: NDArray[np.int64], n: int
 ) -> NDArray[np.int64]:
-    """Add points ``extra`` to the graph: each gets an edge to ``reps[k]`` and all its edges."""
-    src = np.concatenate((edges[:, 0], edges[:, 1]))
-    dst = np.concatenate((edges[:, 1], edges[:, 0]))
-    order = np.argsort(src, kind="stable")
-    src, dst = src[order], dst[order]
-    start = np.searchsorted(src, reps, side="left")
-    count = np.searchsorted(src, reps, side="right") - start
-    owner = np.repeat(extra, count)
-    offset = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
-    neighbour = dst[np.repeat(start, count) + offset]
-    a = np.concatenate((edges[:, 0], extra, owner))
-    b = np.concatenate((edges[:, 1], reps, neighbour))
-    return _unique_edges(a, b, n)
+    """Add points ``extra`` as copies of ``reps``: each copy gets an edge to its representative
+    and every edge of it, to all copies of the other end, so all copies of a point have the same
+    neighbours (``edges`` join representatives only)."""
+    group = np.arange(n)
+    group[extra] = reps
+    members = np.argsort(group, kind="stable")  # points ordered by representative
+    size = np.bincount(group, minlength=n)
+    first = np.cumsum(size) - size
+    u, v = edges[:, 0], edges[:, 1]
+    pairs = size[u] * size[v]  # copies of u × copies of v for every representative edge
+    edge_of = np.repeat(np.arange(u.size), pairs)
+    local = np.arange(edge_of.size) - np.repeat(np.cumsum(pairs) - pairs, pairs)
+    width = size[v][edge_of]
+    a = members[first[u][edge_of] + local // width]
+    b = members[first[v][edge_of] + local % width]
+    return _unique_edges(np.concatenate((a, extra)), np.concatenate((b, reps)), n)
 
 
 def _triangulate(coords: NDArray[np.float64]) -> NDArray[np.int64] | None:
@@ -192,12 +197,12 @@ def laplacian_coordinates(
         return delta
     ends = graph.T.ravel()  # all i, then all j
     coords = pts.T.take(ends, axis=1)  # (3, 2E) component-major
-    diff = coords[:, n_edges:] - coords[:, :n_edges]  # p_j - p_i
+    diff = coords[:, :n_edges] - coords[:, n_edges:]  # p_i - p_j
     length = np.sqrt(np.einsum("ae,ae->e", diff, diff))
     longest = length.max()
     if longest == 0.0:
         return delta
-    # Rows (Σ w (p_j - p_i) per component, Σ w) for both ends of every edge, one bincount.
+    # Rows (Σ w (p_i - p_j) per component, Σ w) for both ends of every edge, one bincount.
     values = np.zeros((4, 2 * n_edges))
     weight = values[3, :n_edges]
     np.divide(1.0, length, out=weight, where=length > ZERO_EDGE_TOL * longest)
@@ -207,5 +212,5 @@ def laplacian_coordinates(
     keys = np.add.outer(np.arange(0, 4 * n, n), ends).ravel()
     acc = np.bincount(keys, weights=values.ravel(), minlength=4 * n).reshape(4, n)
     total = acc[3][:, None]
-    np.divide(acc[:3].T, -total, out=delta, where=total > 0.0)
+    np.divide(acc[:3].T, total, out=delta, where=total > 0.0)
     return delta

@@ -1,0 +1,117 @@
+"""Shared fixtures: running ``python -m wam.<module>`` in a subprocess and a tiny trained run."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+# ``train=smoke`` (32 episodes) with the smallest useful PPO settings: 2 lock-step envs, one
+# 10-step episode per env per rollout, so 2 episodes per update.
+TINY_ARGS = (
+    "train=smoke",
+    "algo.n_envs=2",
+    "algo.n_steps=10",
+    "algo.batch_size=20",
+    "algo.n_epochs=2",
+    "algo.vec_env=dummy",
+    "train.final_eval_episodes=4",
+)
+TINY_RUN_NAME = "upright-standard-wl-sigma0.0"
+
+Cli = Callable[..., subprocess.CompletedProcess]
+
+
+def subprocess_env() -> dict[str, str]:
+    """The environment of the subprocesses: headless MuJoCo, Hydra's compact errors."""
+    env = dict(os.environ)
+    env["MUJOCO_GL"] = "egl"
+    env["PYTHONHASHSEED"] = "0"
+    env.pop("HYDRA_FULL_ERROR", None)
+    return env
+
+
+def wam_command(module: str, *args: str) -> list[str]:
+    """The command line of ``python -m wam.<module> args...``."""
+    return [sys.executable, "-m", f"wam.{module}", *args]
+
+
+def run_cli(module: str, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    """Run ``python -m wam.<module>`` from the repository root and capture its output."""
+    return subprocess.run(wam_command(module, *args), cwd=REPO_ROOT, env=subprocess_env(),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def quoted(path: Path) -> str:
+    """A path as a quoted Hydra value (run directories contain ``=``, as in ``seed=0``)."""
+    return f"'{path}'"
+
+
+@pytest.fixture(scope="session")
+def cli() -> Cli:
+    """``cli(module, *args, timeout=...)`` runs ``python -m wam.<module>`` in a subprocess."""
+    return run_cli
+
+
+@dataclass(frozen=True)
+class TinyRun:
+    """A complete tiny training run: its runs_root, run directory and the training output."""
+
+    runs_root: Path
+    run_dir: Path
+    args: tuple[str, ...]
+    stdout: str
+    stderr: str
+
+
+def train_tiny(runs_root: Path, *extra: str) -> TinyRun:
+    """Train the tiny run below ``runs_root`` (``extra`` overrides are appended)."""
+    args = (f"runs_root={runs_root}", *TINY_ARGS, *extra)
+    proc = run_cli("run", *args)
+    assert proc.returncode == 0, proc.stderr
+    seed = next((a.split("=", 1)[1] for a in extra if a.startswith("seed=")), "0")
+    run_dir = runs_root / "default" / TINY_RUN_NAME / f"seed={seed}"
+    return TinyRun(runs_root, run_dir, args, proc.stdout, proc.stderr)
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> TinyRun:
+    """The tiny run (seed 0), trained once per test session. Treat it as read-only."""
+    return train_tiny(tmp_path_factory.mktemp("tiny_runs"))
+
+
+@pytest.fixture(scope="session")
+def tiny_args() -> tuple[str, ...]:
+    """The overrides of a tiny training run (without ``runs_root``)."""
+    return TINY_ARGS
+
+
+@pytest.fixture(scope="session")
+def train_run() -> Callable[..., TinyRun]:
+    """``train_run(runs_root, *overrides)`` trains a tiny run and returns it."""
+    return train_tiny
+
+
+@pytest.fixture(scope="session")
+def wam_cmd() -> Callable[..., list[str]]:
+    """``wam_cmd(module, *args)``: the command line of ``python -m wam.<module>``."""
+    return wam_command
+
+
+@pytest.fixture(scope="session")
+def wam_env() -> dict[str, str]:
+    """The environment for ``python -m wam.<module>`` subprocesses."""
+    return subprocess_env()
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    """The repository root (the working directory of every subprocess)."""
+    return REPO_ROOT

@@ -1,0 +1,263 @@
+"""The Hydra config of ``wam.run``: composition, the typed schema, validation at start, run names
+and the sweep over ``obs`` and ``seed`` (with skipping of complete runs)."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import re
+import subprocess
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.errors import ConfigCompositionException
+from omegaconf import DictConfig, OmegaConf
+
+from wam.config import Config, ConfigError, body_params, register_configs, run_name, validate
+from wam.sim.humanoid import PRESETS
+
+if TYPE_CHECKING:
+    from conftest import Cli
+
+CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
+GROUPS = ("scenario", "body", "obs", "motion", "algo", "train")
+OPTIONS = {g: tuple(sorted(p.stem for p in (CONF_DIR / g).glob("*.yaml"))) for g in GROUPS}
+TRACEBACK = "Traceback (most recent call last)"
+
+
+@pytest.fixture(scope="module")
+def compose_cfg() -> Iterator[Callable[..., DictConfig]]:
+    """``compose_cfg(*overrides)``: the composed ``conf/config.yaml``."""
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        yield lambda *overrides: compose(config_name="config", overrides=list(overrides))
+
+
+def all_pairs(options: dict[str, tuple[str, ...]]) -> list[dict[str, str]]:
+    """A small set of combinations covering every pair of options of two different groups
+    (greedy, deterministic)."""
+    groups = list(options)
+    uncovered = {((g, a), (h, b)) for g, h in itertools.combinations(groups, 2)
+                 for a in options[g] for b in options[h]}
+    candidates = [dict(zip(groups, combo, strict=True))
+                  for combo in itertools.product(*options.values())]
+
+    def pairs(c: dict[str, str]) -> set:
+        return {((g, c[g]), (h, c[h])) for g, h in itertools.combinations(groups, 2)}
+
+    chosen = []
+    while uncovered:
+        best = max(candidates, key=lambda c: len(pairs(c) & uncovered))
+        chosen.append(best)
+        uncovered -= pairs(best)
+    return chosen
+
+
+def check_combination(compose_cfg: Callable[..., DictConfig], combo: dict[str, str]) -> None:
+    """Compose one choice per group; it must validate and carry the chosen names."""
+    cfg = validate(compose_cfg(*(f"{g}={o}" for g, o in combo.items())))
+    for group, option in combo.items():
+        if group != "train":
+            assert cfg[group].name == option, (combo, group)
+    assert isinstance(cfg.seed, int)
+
+
+def test_every_group_has_its_options() -> None:
+    assert OPTIONS == {
+        "scenario": ("horizontal", "upright"), "body": ("slim", "standard", "stout"),
+        "obs": ("pos", "w", "wl"), "motion": ("floating", "still", "waves"),
+        "algo": ("fast", "paper"), "train": ("default", "smoke"),
+    }
+
+
+def test_every_pair_of_group_options_composes_and_validates(compose_cfg) -> None:
+    combos = all_pairs(OPTIONS)
+    assert len(combos) < 20
+    for combo in combos:
+        check_combination(compose_cfg, combo)
+
+
+@pytest.mark.slow
+def test_every_combination_composes_and_validates(compose_cfg) -> None:
+    for combo in itertools.product(*OPTIONS.values()):
+        check_combination(compose_cfg, dict(zip(GROUPS, combo, strict=True)))
+
+
+def test_defaults_match_the_schema(compose_cfg) -> None:
+    cfg = compose_cfg()
+    assert OmegaConf.to_container(cfg) == OmegaConf.to_container(OmegaConf.structured(Config))
+    assert OmegaConf.get_type(cfg.algo).__name__ == "AlgoConf"
+
+
+@pytest.mark.parametrize(
+    "override",
+    ["algo.n_envs=abc", "body.height=abc", "train.episodes=1.5", "train.progress=maybe",
+     "noise.sigma=high", "algo.unknown_key=1"],
+)
+def test_schema_types_fail_composition(compose_cfg, override: str) -> None:
+    with pytest.raises(ConfigCompositionException, match=re.escape(override.split("=")[0])):
+        compose_cfg(override)
+
+
+def test_schema_converts_cli_values(compose_cfg) -> None:
+    cfg = compose_cfg("algo.n_envs=3", "noise.sigma=0", "body.height=2")
+    assert cfg.algo.n_envs == 3 and isinstance(cfg.algo.n_envs, int)
+    assert cfg.noise.sigma == 0.0 and isinstance(cfg.noise.sigma, float)
+    assert cfg.body.height == 2.0 and isinstance(cfg.body.height, float)
+
+
+@pytest.mark.parametrize("name", ["standard", "slim", "stout"])
+def test_body_presets_equal_the_humanoid_presets(compose_cfg, name: str) -> None:
+    assert body_params(compose_cfg(f"body={name}")) == PRESETS[name]
+
+
+@pytest.mark.parametrize(("name", "height"), [("standard", 1.9), ("slim", 1.7)])
+def test_body_override_changes_only_that_parameter(compose_cfg, name: str, height: float) -> None:
+    params = body_params(compose_cfg(f"body={name}", f"body.height={height}"))
+    assert params == dataclasses.replace(PRESETS[name], height=height)
+
+
+def test_validate_returns_an_int_seed_and_leaves_the_input(compose_cfg) -> None:
+    cfg = compose_cfg("seed=7")
+    checked = validate(cfg)
+    assert checked.seed == 7 and isinstance(checked.seed, int)
+    assert checked is not cfg
+
+
+@pytest.mark.parametrize(
+    ("overrides", "key"),
+    [(["seed=abc"], "seed"), (["seed=-1"], "seed"), (["seed=1.5"], "seed"),
+     (["seed=0-4"], "seed"), (["noise.sigma=-1"], "noise.sigma"), (["body.height=0"],
+     "body.height"), (["train.episodes=-5"], "train.episodes"),
+     (["algo.batch_size=100000"], "algo.batch_size"), (["algo.vec_env=threads"], "algo.vec_env"),
+     (["scenario.name=sideways"], "scenario"),
+     (["algo=paper", "algo.batch_size=11"], "algo.batch_size")],
+)
+def test_validate_rejects_with_one_line(compose_cfg, overrides: list[str], key: str) -> None:
+    with pytest.raises(ConfigError) as info:
+        validate(compose_cfg(*overrides))
+    message = str(info.value)
+    assert message.startswith(f"{key}=")
+    assert "\n" not in message
+    assert "allowed" in message
+
+
+def test_validate_rejects_a_torso_wider_than_the_shoulders(compose_cfg) -> None:
+    with pytest.raises(ConfigError, match=r"^body\.torso_width=0\.69 exceeds body\.shoulder_width"):
+        validate(compose_cfg("body.torso_width=0.69"))
+
+
+@pytest.mark.parametrize(
+    ("overrides", "expected"),
+    [
+        ([], "upright-standard-wl-sigma0.0/seed=0"),
+        (["noise.sigma=0.1"], "upright-standard-wl-sigma0.1/seed=0"),
+        (["noise.sigma=0"], "upright-standard-wl-sigma0.0/seed=0"),
+        (["scenario=horizontal", "body=stout", "obs=pos", "seed=3"],
+         "horizontal-stout-pos-sigma0.0/seed=3"),
+        (["obs=w", "noise.sigma=0.25", "seed=12", "body.height=1.9"],
+         "upright-standard-w-sigma0.25/seed=12"),
+    ],
+)
+def test_run_name_and_run_dir(compose_cfg, overrides: list[str], expected: str) -> None:
+    from wam.run import run_dir_of
+
+    cfg = validate(compose_cfg("runs_root=/somewhere", "experiment=exp", *overrides))
+    assert run_name(cfg) == expected.split("/")[0]
+    assert run_dir_of(cfg) == Path("/somewhere/exp") / expected
+
+
+# --- bad values at the command line ------------------------------------------------------------
+
+# (override, key and bad value as they appear in the message, a piece of the allowed values)
+VALIDATION_ERRORS = [
+    ("seed=abc", "seed='abc'", "non-negative integer"),
+    ("seed=-1", "seed=-1", "non-negative integer"),
+    ("noise.sigma=-1", "noise.sigma=-1", "0 <= sigma <= 1"),
+    ("body.height=0", "body.height=0", "[1.0, 2.5]"),
+    ("train.episodes=-5", "train.episodes=-5", ">= 1"),
+    ("algo.batch_size=100000", "algo.batch_size=100000", "n_envs*n_steps = 160"),
+]
+# (override, what Hydra's own message must name)
+HYDRA_ERRORS = [
+    ("obs=foo", ["obs/foo", "wl", "pos"]),
+    ("motion=dance", ["motion/dance", "waves", "floating"]),
+    ("scenario=sideways", ["scenario/sideways", "upright", "horizontal"]),
+    ("algo.n_envs=abc", ["algo.n_envs", "abc"]),
+]
+BAD_OVERRIDES = [o for o, *_ in VALIDATION_ERRORS] + [o for o, _ in HYDRA_ERRORS]
+
+
+@pytest.fixture(scope="module")
+def bad_runs(cli: Cli, tmp_path_factory: pytest.TempPathFactory,
+             ) -> dict[str, tuple[subprocess.CompletedProcess, Path]]:
+    """``python -m wam.run <bad override>`` for every bad override (three at a time)."""
+    base = tmp_path_factory.mktemp("bad")
+
+    def start(k_override: tuple[int, str]) -> tuple[subprocess.CompletedProcess, Path]:
+        k, override = k_override
+        runs_root = base / f"runs{k}"
+        return cli("run", f"runs_root={runs_root}", override, timeout=180), runs_root
+
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        results = list(pool.map(start, enumerate(BAD_OVERRIDES)))
+    return dict(zip(BAD_OVERRIDES, results, strict=True))
+
+
+@pytest.mark.parametrize(("override", "shown", "allowed"), VALIDATION_ERRORS)
+def test_bad_value_fails_at_start_with_one_line(bad_runs, override: str, shown: str,
+                                                 allowed: str) -> None:
+    proc, runs_root = bad_runs[override]
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert shown in lines[0] and "allowed" in lines[0] and allowed in lines[0], lines[0]
+    assert not runs_root.exists()
+    assert proc.stdout.strip() == ""
+
+
+@pytest.mark.parametrize(("override", "named"), HYDRA_ERRORS)
+def test_unknown_option_fails_in_hydra_without_traceback(bad_runs, override: str,
+                                                        named: list[str]) -> None:
+    proc, runs_root = bad_runs[override]
+    assert proc.returncode != 0
+    assert TRACEBACK not in proc.stderr
+    for word in named:
+        assert word in proc.stderr, proc.stderr
+    assert not runs_root.exists()
+
+
+# --- the sweep ---------------------------------------------------------------------------------
+
+
+def test_sweep_runs_all_and_rerun_skips_all(cli: Cli, tiny_args: tuple[str, ...],
+                                            tmp_path: Path) -> None:
+    args = ("-m", "obs=wl,w", "seed=0-1", f"runs_root={tmp_path}", *tiny_args)
+    first = cli("run", *args, timeout=600)
+    assert first.returncode == 0, first.stderr
+    runs = {(obs, seed): tmp_path / "default" / f"upright-standard-{obs}-sigma0.0" / f"seed={seed}"
+            for obs in ("wl", "w") for seed in (0, 1)}
+    summaries = sorted(p.parent for p in tmp_path.rglob("summary.json"))
+    assert summaries == sorted(runs.values())
+    stamps = {}
+    for (obs, seed), run in runs.items():
+        config = OmegaConf.load(run / "config.yaml")
+        assert config.obs.name == obs and config.seed == seed and type(config.seed) is int
+        summary_path = run / "summary.json"
+        summary = json.loads(summary_path.read_text())
+        assert (summary["obs"], summary["seed"], summary["episodes"]) == (obs, seed, 32)
+        stamps[run] = (summary_path.stat().st_mtime_ns, (run / "episodes.csv").read_bytes())
+    assert first.stdout.count("done: ") == 4
+
+    second = cli("run", *args, timeout=600)
+    assert second.returncode == 0, second.stderr
+    assert second.stdout.count("skipped") == 4, second.stdout
+    for run in runs.values():
+        assert f"skipped: {run}" in second.stdout
+        assert stamps[run] == ((run / "summary.json").stat().st_mtime_ns,
+                               (run / "episodes.csv").read_bytes())
