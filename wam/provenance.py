@@ -30,7 +30,8 @@ def git_commit() -> str:
 
 def machine() -> str:
     """A one-line description of this machine."""
-    return f"{platform.node()} {platform.machine()} {os.cpu_count()} cores {platform.python_version()}"
+    cores = os.cpu_count()
+    return f"{platform.node()} {platform.machine()} {cores} cores, Python {platform.python_version()}"
 
 
 def versions() -> dict[str, str]:

@@ -55,7 +55,8 @@ class _StopFlag:
 
     def __init__(self) -> None:
         self.requested = False
-        self._previous = {s: signal.signal(s, self._handle) for s in (signal.SIGINT, signal.SIGTERM)}
+        signals = (signal.SIGINT, signal.SIGTERM)
+        self._previous = {s: signal.signal(s, self._handle) for s in signals}
 
     def _handle(self, signum: int, frame: object) -> None:
         self.requested = True

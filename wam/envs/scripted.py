@@ -1,7 +1,8 @@
 """A scripted reference hold (no learning): the calibration yardstick of the scene.
 
 The hold pose was found by a search over mirrored joint angles maximising the kinematic Γ_U of
-the standard body at the centre of the placement square without any penetration (Γ_U = 2.14 at x = 0.65 m).
+the standard body at the centre of the placement square (x = 0.65 m) without any penetration
+(Γ_U = 2.14).
 The script opens the arms wide (s0 turned outward) while rolling the forearms into place, then
 closes them around the chest under the humanoid's raised arms. It issues ordinary actions, so it
 is bound by the same action scale and controller as a learned policy.

@@ -35,7 +35,8 @@ class ControllerParams:
         if self.hold_time < 0.0:
             raise ValueError(f"controller.hold_time={self.hold_time} must be >= 0")
         if self.substeps_per_check < 1:
-            raise ValueError(f"controller.substeps_per_check={self.substeps_per_check} must be >= 1")
+            raise ValueError(
+                f"controller.substeps_per_check={self.substeps_per_check} must be >= 1")
 
 
 @dataclass(frozen=True)

@@ -86,7 +86,8 @@ def make_params(preset: str = "standard", **overrides: float) -> HumanoidParams:
     fields = {f.name for f in dataclasses.fields(HumanoidParams)}
     unknown = sorted(set(overrides) - fields)
     if unknown:
-        raise ValueError(f"unknown body parameter {unknown[0]!r}; allowed: {', '.join(sorted(fields))}")
+        allowed = ", ".join(sorted(fields))
+        raise ValueError(f"unknown body parameter {unknown[0]!r}; allowed: {allowed}")
     params = dataclasses.replace(PRESETS[preset], **overrides)
     params.validate()
     return params

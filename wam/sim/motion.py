@@ -1,4 +1,4 @@
-"""How the humanoid's anchor moves: waves (vertical sinusoid), still, or floating (fixed, tilted)."""
+"""How the humanoid's anchor moves: waves (vertical sinusoid), still, floating (fixed, tilted)."""
 
 from __future__ import annotations
 

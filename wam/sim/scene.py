@@ -122,7 +122,13 @@ class Scene:
         )
         self.anchor_motion: AnchorMotion | None = None
 
-    def _compile(self, humanoid: HumanoidParams, weld_solref: tuple[float, float]) -> mujoco.MjModel:
+    def _compile(self, humanoid: HumanoidParams,
+                 weld_solref: tuple[float, float]) -> mujoco.MjModel:
+        return self.build_spec(humanoid, weld_solref).compile()
+
+    def build_spec(self, humanoid: HumanoidParams,
+                   weld_solref: tuple[float, float]) -> mujoco.MjSpec:
+        """The scene's MjSpec before compilation; subclasses extend it (e.g. transport)."""
         spec = mujoco.MjSpec.from_file(str(BAXTER_XML))
         for key in list(spec.keys):
             spec.delete(key)
@@ -134,7 +140,7 @@ class Scene:
         weld.objtype = mujoco.mjtObj.mjOBJ_BODY
         weld.solref = list(weld_solref)
         weld.data[:11] = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1]
-        return spec.compile()
+        return spec
 
     def _geoms_of_prefixes(self, prefixes: tuple[str, ...]) -> np.ndarray:
         names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_GEOM, i) or ""

@@ -24,7 +24,8 @@ Conventions
 * ``gli(A, B) == gli(B, A)`` (swapping the two segments); reversing one segment flips the sign;
   ``|gli| < 1/2``; so ``writhe_matrix(q, p) == writhe_matrix(p, q).T``.
 * Coplanar pairs give exactly 0.0: parallel, collinear, touching, sharing an endpoint or of zero
-  length, and nearly coplanar ones (triple product below ``1e-10 · |da| |db| Σ r_k``).
+  length, and nearly coplanar ones (``|T| <= 1e-10 · |da|∞ |db|∞ Σ_k |R_k|`` with the triple
+  product ``T``, the segment vectors ``da``, ``db`` and the four corner vectors ``R_k``).
 * Invariant under rotations, translations and uniform scaling; a mirror flips the sign.
   Laplacian coordinates are translation invariant, rotate with the points and scale linearly.
 * Bad input: wrong shapes and NaN/Inf raise ``ValueError`` naming the argument and the expected

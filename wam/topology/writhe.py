@@ -8,9 +8,10 @@ has a constant numerator ``T = ((a1−a0) × (b1−b0))·(a0−b0)``, so its sig
 magnitude is the solid angle ``Ω`` of the spherical quadrilateral spanned by the corner directions
 ``R1 = a0−b0, R2 = a1−b0, R3 = a1−b1, R4 = a0−b1`` divided by 4π (Klenin & Langowski 2000).
 The quadrilateral is split into the triangles (R1, R2, R3) and (R1, R3, R4); both have the
-triple product ``−T``, and by Van Oosterom & Strackee each has half solid angle
-``atan2(T, d)`` with ``d = |a||b||c| + (a·b)|c| + (a·c)|b| + (b·c)|a|``. All directions lie in
-the open half space ``sign(T)·n·x > 0`` (``n = da × db``), so ``|Ω| < 2π`` and
+triple product ``a·(b×c) = −T``, so by Van Oosterom & Strackee each has the signed half solid
+angle ``atan2(−T, d)`` with ``d = |a||b||c| + (a·b)|c| + (a·c)|b| + (b·c)|a|`` (GLI has the
+opposite orientation). All directions lie in the open half space ``sign(T)·n·x > 0``
+(``n = da × db``), so both half angles have the sign of ``T``, ``|Ω| < 2π`` and
 
     GLI = (atan2(T, d1) + atan2(T, d2)) / (2π),     |GLI| < 1/2,
 

@@ -1,0 +1,79 @@
+"""Median wall time of the topology coordinates (printed, never asserted).
+
+* ``writhe_matrix`` 20×14: random polylines of 21 and 15 points, with each available backend
+  (numpy always, numba when importable) and the one ``WAM_TOPOLOGY_BACKEND``/auto selects.
+* ``laplacian_coordinates`` of 38 points (16 generic robot points + 22 humanoid points in one
+  vertical plane), including the Delaunay step, and its parts.
+
+Run: ``/work/venv/bin/python benchmarks/bench_topology.py [--repeats N]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from collections.abc import Callable
+
+import numpy as np
+from scipy.spatial import Delaunay
+
+from wam.topology import delaunay_edges, gli, laplacian_coordinates, writhe_matrix
+from wam.topology import writhe as writhe_mod
+
+
+def median_us(fn: Callable[[], object], repeats: int, inner: int) -> float:
+    """Median over ``repeats`` blocks of the mean time of ``inner`` calls, in microseconds."""
+    for _ in range(max(1, inner // 10)):
+        fn()
+    blocks = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(inner):
+            fn()
+        blocks.append((time.perf_counter() - start) / inner)
+    return statistics.median(blocks) * 1e6
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=25, help="timed blocks per case")
+    args = parser.parse_args()
+    rng = np.random.default_rng(0)
+    p = rng.normal(size=(21, 3))
+    q = rng.normal(size=(15, 3)) + [0.5, 0.0, 0.0]
+    robot = rng.normal(size=(16, 3)) * [0.4, 0.3, 0.4] + [0.0, 0.6, 1.0]
+    human = np.c_[rng.uniform(-0.5, 0.5, 22), np.full(22, 0.3), rng.uniform(0.0, 1.8, 22)]
+    points = np.concatenate((robot, human))
+    edges = delaunay_edges(points)
+
+    active = writhe_mod._backend()[0]
+    cases: list[tuple[str, Callable[[], object], int]] = [
+        (f"writhe_matrix 20x14 (auto: {active})", lambda: writhe_matrix(p, q), 400),
+    ]
+    for name in ("numpy", "numba"):
+        try:
+            _, kernel = writhe_mod._resolve_backend(name)
+        except RuntimeError:
+            print(f"writhe_matrix 20x14 ({name}): unavailable")
+            continue
+        cases.append((f"writhe_matrix 20x14 ({name})",
+                      lambda k=kernel: k(*writhe_mod._prepare(p, q)), 400))
+    pairs = (p[:-1, None], p[1:, None], q[None, :-1], q[None, 1:])
+    cases += [
+        ("gli broadcast 20x14 pairs", lambda: gli(*pairs), 100),
+        ("laplacian_coordinates 38 pts (incl. Delaunay)", lambda: laplacian_coordinates(points),
+         200),
+        ("  scipy Delaunay 38 pts alone", lambda: Delaunay(points), 200),
+        ("  delaunay_edges 38 pts", lambda: delaunay_edges(points), 200),
+        ("  laplacian_coordinates, edges given", lambda: laplacian_coordinates(points, edges),
+         400),
+    ]
+    width = max(len(name) for name, _, _ in cases)
+    print(f"median of {args.repeats} blocks (goals: writhe <= 30 us, laplacian <= 250 us)")
+    for name, fn, inner in cases:
+        print(f"{name:<{width}}  {median_us(fn, args.repeats, inner):9.1f} us")
+
+
+if __name__ == "__main__":
+    main()
