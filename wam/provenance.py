@@ -30,8 +30,8 @@ def git_commit() -> str:
 
 def machine() -> str:
     """A one-line description of this machine."""
-    cores = os.cpu_count()
-    return f"{platform.node()} {platform.machine()} {cores} cores, Python {platform.python_version()}"
+    cores, python = os.cpu_count(), platform.python_version()
+    return f"{platform.node()} {platform.machine()} {cores} cores, Python {python}"
 
 
 def versions() -> dict[str, str]:
