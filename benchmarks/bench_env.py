@@ -174,16 +174,15 @@ def bench(scenario: str, steps: int, seed: int) -> None:
     mean_total = statistics.fmean(s["total"] for s in timer.steps)
     print(f"  instrumented    median {ms(statistics.median(s['total'] for s in timer.steps))} ms"
           f"   mean {ms(mean_total)} ms")
-    accounted = 0.0
     for piece in (*PIECES, "other"):
         if piece == "other":
             values = [s["total"] - sum(s.get(p, 0.0) for p in PIECES) for s in timer.steps]
         else:
             values = [s.get(piece, 0.0) for s in timer.steps]
         mean = statistics.fmean(values)
-        accounted += mean
         print(f"    {piece:<12}  median {ms(statistics.median(values))} ms"
-              f"   mean {ms(mean)} ms   {100 * mean / mean_total:5.1f} % of the mean step")
+              f"   mean {ms(mean)} ms   p90 {ms(float(np.percentile(values, 90)))} ms"
+              f"   {100 * mean / mean_total:5.1f} % of the mean step")
     budget = env.scene.controller.params.max_time
     full_substeps = round(budget / env.scene.model.opt.timestep)
     substeps = [r.substeps for r in timer.reports]
@@ -206,8 +205,10 @@ def main() -> None:
     if args.steps < 500:
         parser.error("--steps must be >= 500")
     core = pin_one_core()
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"bench_env: one core ({'cpu ' + str(core) if core is not None else 'not pinned'}),"
-          f" {args.steps} random-action steps per scenario, seed {args.seed}")
+          f" {args.steps} random-action steps per scenario, seed {args.seed},"
+          f" 1-min load average {load:.1f}")
     for scenario in ("upright", "horizontal"):
         bench(scenario, args.steps, args.seed)
 

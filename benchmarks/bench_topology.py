@@ -22,8 +22,9 @@ from wam.topology import delaunay_edges, gli, laplacian_coordinates, writhe_matr
 from wam.topology import writhe as writhe_mod
 
 
-def median_us(fn: Callable[[], object], repeats: int, inner: int) -> float:
-    """Median over ``repeats`` blocks of the mean time of ``inner`` calls, in microseconds."""
+def timings_us(fn: Callable[[], object], repeats: int, inner: int) -> tuple[float, float]:
+    """Median and minimum over ``repeats`` blocks of the mean time of ``inner`` calls, in us
+    (the minimum shows the uncontended cost on a shared machine)."""
     for _ in range(max(1, inner // 10)):
         fn()
     blocks = []
@@ -32,12 +33,12 @@ def median_us(fn: Callable[[], object], repeats: int, inner: int) -> float:
         for _ in range(inner):
             fn()
         blocks.append((time.perf_counter() - start) / inner)
-    return statistics.median(blocks) * 1e6
+    return statistics.median(blocks) * 1e6, min(blocks) * 1e6
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=25, help="timed blocks per case")
+    parser.add_argument("--repeats", type=int, default=60, help="timed blocks per case")
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     p = rng.normal(size=(21, 3))
@@ -49,7 +50,7 @@ def main() -> None:
 
     active = writhe_mod._backend()[0]
     cases: list[tuple[str, Callable[[], object], int]] = [
-        (f"writhe_matrix 20x14 (auto: {active})", lambda: writhe_matrix(p, q), 400),
+        (f"writhe_matrix 20x14 (auto: {active})", lambda: writhe_matrix(p, q), 100),
     ]
     for name in ("numpy", "numba"):
         try:
@@ -58,21 +59,23 @@ def main() -> None:
             print(f"writhe_matrix 20x14 ({name}): unavailable")
             continue
         cases.append((f"writhe_matrix 20x14 ({name})",
-                      lambda k=kernel: k(*writhe_mod._prepare(p, q)), 400))
+                      lambda k=kernel: k(*writhe_mod._prepare(p, q)), 100))
     pairs = (p[:-1, None], p[1:, None], q[None, :-1], q[None, 1:])
     cases += [
-        ("gli broadcast 20x14 pairs", lambda: gli(*pairs), 100),
+        ("gli broadcast 20x14 pairs", lambda: gli(*pairs), 20),
         ("laplacian_coordinates 38 pts (incl. Delaunay)", lambda: laplacian_coordinates(points),
-         200),
-        ("  scipy Delaunay 38 pts alone", lambda: Delaunay(points), 200),
-        ("  delaunay_edges 38 pts", lambda: delaunay_edges(points), 200),
+         40),
+        ("  scipy Delaunay 38 pts alone", lambda: Delaunay(points), 40),
+        ("  delaunay_edges 38 pts", lambda: delaunay_edges(points), 40),
         ("  laplacian_coordinates, edges given", lambda: laplacian_coordinates(points, edges),
-         400),
+         100),
     ]
     width = max(len(name) for name, _, _ in cases)
-    print(f"median of {args.repeats} blocks (goals: writhe <= 30 us, laplacian <= 250 us)")
+    print(f"{args.repeats} timed blocks per case (goals: writhe <= 30 us, laplacian <= 250 us)")
+    print(f"{'case':<{width}}  {'median':>9}  {'min':>9}")
     for name, fn, inner in cases:
-        print(f"{name:<{width}}  {median_us(fn, args.repeats, inner):9.1f} us")
+        median, best = timings_us(fn, args.repeats, inner)
+        print(f"{name:<{width}}  {median:9.1f}  {best:9.1f}  us")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-# The horizontal scenario (cradle lift): a W+L policy trained on the horizontal humanoid.
+# The horizontal scenario (cradle lift): a W+L policy trained on the horizontal humanoid for
+# 3000 episodes (it learns more slowly than the upright one).
 #   python -m wam.run --config-dir sweeps --config-name horizontal -m
 defaults:
   - config
@@ -11,3 +12,4 @@ hydra:
   sweeper:
     params:
       seed: "0"
+      train.episodes: "3000"

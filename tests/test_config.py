@@ -7,9 +7,7 @@ import dataclasses
 import itertools
 import json
 import re
-import subprocess
 from collections.abc import Callable, Iterator
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -174,45 +172,35 @@ def test_run_name_and_run_dir(compose_cfg, overrides: list[str], expected: str) 
 
 # --- bad values at the command line ------------------------------------------------------------
 
+# Every bad value runs a fresh interpreter (a few seconds each); the default suite keeps one per
+# code path (a range check, a body-parameter check, an unknown group option, a schema type) and
+# the slow suite runs them all.
+slow = pytest.mark.slow
+
 # (override, key and bad value as they appear in the message, a piece of the allowed values)
 VALIDATION_ERRORS = [
     ("seed=abc", "seed='abc'", "non-negative integer"),
-    ("seed=-1", "seed=-1", "non-negative integer"),
-    ("noise.sigma=-1", "noise.sigma=-1", "0 <= sigma <= 1"),
+    pytest.param("seed=-1", "seed=-1", "non-negative integer", marks=slow),
+    pytest.param("noise.sigma=-1", "noise.sigma=-1", "0 <= sigma <= 1", marks=slow),
     ("body.height=0", "body.height=0", "[1.0, 2.5]"),
-    ("train.episodes=-5", "train.episodes=-5", ">= 1"),
-    ("algo.batch_size=100000", "algo.batch_size=100000", "n_envs*n_steps = 160"),
+    pytest.param("train.episodes=-5", "train.episodes=-5", ">= 1", marks=slow),
+    pytest.param("algo.batch_size=100000", "algo.batch_size=100000", "n_envs*n_steps = 160",
+                 marks=slow),
 ]
 # (override, what Hydra's own message must name)
 HYDRA_ERRORS = [
     ("obs=foo", ["obs/foo", "wl", "pos"]),
-    ("motion=dance", ["motion/dance", "waves", "floating"]),
-    ("scenario=sideways", ["scenario/sideways", "upright", "horizontal"]),
+    pytest.param("motion=dance", ["motion/dance", "waves", "floating"], marks=slow),
+    pytest.param("scenario=sideways", ["scenario/sideways", "upright", "horizontal"], marks=slow),
     ("algo.n_envs=abc", ["algo.n_envs", "abc"]),
 ]
-BAD_OVERRIDES = [o for o, *_ in VALIDATION_ERRORS] + [o for o, _ in HYDRA_ERRORS]
-
-
-@pytest.fixture(scope="module")
-def bad_runs(cli: Cli, tmp_path_factory: pytest.TempPathFactory,
-             ) -> dict[str, tuple[subprocess.CompletedProcess, Path]]:
-    """``python -m wam.run <bad override>`` for every bad override (three at a time)."""
-    base = tmp_path_factory.mktemp("bad")
-
-    def start(k_override: tuple[int, str]) -> tuple[subprocess.CompletedProcess, Path]:
-        k, override = k_override
-        runs_root = base / f"runs{k}"
-        return cli("run", f"runs_root={runs_root}", override, timeout=180), runs_root
-
-    with ThreadPoolExecutor(max_workers=3) as pool:
-        results = list(pool.map(start, enumerate(BAD_OVERRIDES)))
-    return dict(zip(BAD_OVERRIDES, results, strict=True))
 
 
 @pytest.mark.parametrize(("override", "shown", "allowed"), VALIDATION_ERRORS)
-def test_bad_value_fails_at_start_with_one_line(bad_runs, override: str, shown: str,
-                                                 allowed: str) -> None:
-    proc, runs_root = bad_runs[override]
+def test_bad_value_fails_at_start_with_one_line(cli: Cli, tmp_path: Path, override: str,
+                                                 shown: str, allowed: str) -> None:
+    runs_root = tmp_path / "runs"
+    proc = cli("run", f"runs_root={runs_root}", override, timeout=180)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
@@ -222,9 +210,10 @@ def test_bad_value_fails_at_start_with_one_line(bad_runs, override: str, shown: 
 
 
 @pytest.mark.parametrize(("override", "named"), HYDRA_ERRORS)
-def test_unknown_option_fails_in_hydra_without_traceback(bad_runs, override: str,
+def test_unknown_option_fails_in_hydra_without_traceback(cli: Cli, tmp_path: Path, override: str,
                                                         named: list[str]) -> None:
-    proc, runs_root = bad_runs[override]
+    runs_root = tmp_path / "runs"
+    proc = cli("run", f"runs_root={runs_root}", override, timeout=180)
     assert proc.returncode != 0
     assert TRACEBACK not in proc.stderr
     for word in named:

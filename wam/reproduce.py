@@ -29,7 +29,7 @@ RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
 SUCCESS_TOLERANCE_PCT = 0.5
 LINKING_TOLERANCE = 1e-3
 
-SMOKE_TRAIN = ["train=smoke", "algo.n_envs=2", "algo.n_steps=10", "algo.batch_size=20",
+SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "algo.n_envs=2", "algo.n_steps=10", "algo.batch_size=20",
                "algo.n_epochs=2", "train.final_eval_episodes=4"]
 SMOKE_EVAL = ["batches=1", "episodes=4", "n_envs=2"]
 
@@ -68,7 +68,8 @@ def publish(runs: Path, dest: Path) -> None:
 def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
     """Train, evaluate, (publish,) report; return the wall time of each stage."""
     timings: dict[str, float] = {}
-    extra = [f"runs_root={runs}"] + (SMOKE_TRAIN if preset == "smoke" else [])
+    extra = [f"runs_root={runs}", "train.progress=false"]
+    extra += SMOKE_TRAIN if preset == "smoke" else []
     _run("train ablation", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
                             "ablation", "-m", *extra], timings)
     _run("train horizontal", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",

@@ -22,23 +22,24 @@ from wam.deploy import BASE_OFFSET, HoldingController, estimate_neck
 from wam.deploy.__main__ import main, serve
 from wam.envs.holding import HoldingEnv
 from wam.sim.baxter import ARM_JOINTS, TORSO_HEIGHT
+from wam.sim.controller import SettleReport
 from wam.sim.humanoid import KEYPOINTS
 
 TRAIN = ["train=smoke", "experiment=t", "train.episodes=4", "train.eval_episodes=0",
          "train.final_eval_episodes=2", "algo.vec_env=dummy", "algo.n_envs=2",
          "algo.batch_size=40"]
 RUNS = {"wl": "upright-standard-wl-sigma0.0", "w": "upright-standard-w-sigma0.0",
-        "pos": "upright-standard-pos-sigma0.0", "horizontal": "horizontal-standard-wl-sigma0.0"}
+        "pos": "upright-standard-pos-sigma0.0", "horizontal": "horizontal-standard-w-sigma0.0"}
 
 
 @pytest.fixture(scope="session")
 def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """Tiny trained runs (two training processes in parallel): upright wl/w/pos, horizontal wl."""
+    """Tiny trained runs (two training processes in parallel): upright wl/w/pos, horizontal w."""
     root = tmp_path_factory.mktemp("runs")
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
     commands = [
         ["-m", f"runs_root={root}", *TRAIN, "obs=wl,w,pos"],
-        [f"runs_root={root}", *TRAIN, "scenario=horizontal", "obs=wl"],
+        [f"runs_root={root}", *TRAIN, "scenario=horizontal", "obs=w"],
     ]
     procs = [subprocess.Popen([sys.executable, "-m", "wam.run", *cmd],
                               cwd=root, env=env, stdout=subprocess.PIPE,
@@ -75,7 +76,7 @@ def _fresh_kinematics(env: HoldingEnv) -> None:
     scene = env.unwrapped.scene
     move = scene.move_arms
 
-    def move_and_forward(target: np.ndarray):  # noqa: ANN202
+    def move_and_forward(target: np.ndarray) -> SettleReport:
         report = move(target)
         mujoco.mj_forward(scene.model, scene.data)
         return report
@@ -97,6 +98,12 @@ def inputs() -> tuple[dict[str, float], dict[str, list[float]]]:
 
 @pytest.mark.parametrize("run", list(RUNS))
 def test_controller_reproduces_env_pipeline(runs: dict[str, Path], run: str) -> None:
+    """Whole episodes: same observations and joint targets as HoldingEnv + model.predict.
+
+    The horizontal run observes Writhe only: its Laplacian graph is ill-posed for the simulated
+    humanoid (coplanar, regularly spaced curve points), so rounding-level differences between
+    any two computations of the curves change Delaunay edges there.
+    """
     cfg = validate(OmegaConf.load(runs[run] / "config.yaml"))
     model = RecurrentPPO.load(runs[run] / "final_model.zip", device="cpu")
     ctrl = HoldingController.load(runs[run])
@@ -144,12 +151,20 @@ def test_forward_kinematics_matches_scene(controller: HoldingController) -> None
             np.testing.assert_allclose(mine[side], sim[side], rtol=0, atol=1e-9)
 
 
-def test_keypoints_are_shifted_to_world_frame(controller: HoldingController, inputs) -> None:
-    q, skeleton = inputs
+def test_observation_is_in_simulator_world_frame(runs: dict[str, Path]) -> None:
+    """Base-frame inputs come out as the scene's world-frame points (``pos`` observation)."""
+    ctrl = HoldingController.load(runs["pos"])
     assert BASE_OFFSET.tolist() == [0.0, 0.0, TORSO_HEIGHT]
-    lifted = {k: (np.array(v) + [0.0, 0.0, 0.05]).tolist() for k, v in skeleton.items()}
-    a, b = controller.observe(q, skeleton), controller.observe(q, lifted)
-    assert not np.allclose(a["writhe"], b["writhe"], atol=1e-4)
+    env = HoldingEnv()
+    env.reset(seed=5)
+    env.step(np.full(14, 0.3))
+    scene = env.scene
+    mujoco.mj_forward(scene.model, scene.data)
+    q, skeleton = _sim_inputs(env)
+    points = ctrl.observe(q, skeleton)["positions"]
+    robot, human = scene.robot_curves(), scene.humanoid_curves()
+    world = np.concatenate([robot["r_r"], robot["r_l"], human["h_c"], human["h_arm"]])
+    np.testing.assert_allclose(points, world, rtol=0, atol=1e-6)
 
 
 @pytest.mark.parametrize("edit, needle", [
@@ -170,8 +185,9 @@ def test_bad_inputs_raise_naming_the_key(controller: HoldingController, inputs, 
     edit(q, skeleton)
     with pytest.raises(ValueError, match=needle) as info:
         controller.step(q, skeleton)
-    assert "\n" not in str(info.value) and "allowed" in str(info.value) or \
-        "required" in str(info.value)
+    message = str(info.value)
+    assert "\n" not in message
+    assert "allowed" in message or "required" in message
 
 
 def test_joint_angle_sequences(controller: HoldingController, inputs) -> None:

@@ -191,9 +191,6 @@ def test_step_info(scenario: str) -> None:
         assert info["linking"] == pytest.approx(sum(abs(v) for v in info["terms"].values()))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "wam/sim/controller.py:106 reports d.time - t0, accumulated in floating point: a step "
-    "that spends the whole budget reports e.g. 0.10000000000000009 s > max_time = 0.1"))
 def test_settle_time_never_exceeds_the_controller_budget() -> None:
     env = HoldingEnv(controller={"max_time": 0.1})
     _, _, steps = run_episode(env, 0, np.sign(random_actions(0, 10)))
@@ -201,9 +198,6 @@ def test_settle_time_never_exceeds_the_controller_budget() -> None:
     assert max(info["settle_time"] for *_, info in steps) <= 0.1
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "wam/envs/holding.py:209: the unstable-step info lacks terms, z_r, z_l, contacts, "
-    "contact_force and is_success, although the step ends the episode"))
 def test_unstable_step_reports_the_usual_info() -> None:
     env = HoldingEnv()
     env.reset(seed=0)
@@ -302,10 +296,6 @@ def extreme_violation() -> dict[str, float]:
     return extreme_run()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "joint limits in wam/sim/assets/baxter.xml are soft (MuJoCo defaults solreflimit 0.02 s, "
-    "solimplimit 0.9-0.95): arms pressed into the body overrun them, right_w1 by 0.1 rad "
-    "(upright, standard, step 29 of this run, 1.7 kN of contact force)"))
 def test_arms_stay_within_joint_ranges(extreme_violation: dict[str, float]) -> None:
     assert extreme_violation["qpos"] <= 1e-3
 

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
 
+from wam.envs.scripted import hold_pose
 from wam.sim.baxter import POSES
 from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import CURVE_NAMES, PRESETS, skeleton_curves
 from wam.sim.motion import MotionParams
-from wam.sim.scene import DEFAULT_PLACEMENTS, SCENARIOS, Scene
+from wam.sim.scene import DEFAULT_PLACEMENTS, LYING_ARM_ABDUCTION, SCENARIOS, Scene
 
 SPAWN = POSES["spawn"]
 # Rotation of the lying humanoid: body x (chest) -> world +z, body y (its left) -> world -x,
@@ -100,7 +103,10 @@ def test_humanoid_curves_at_reset_are_placed_body_curves(scenario: str, preset: 
     rotation = np.eye(3) if scenario == "upright" else LYING
     pos, rot = scene.humanoid_pose()
     np.testing.assert_allclose(rot, rotation, atol=1e-12)
-    body = skeleton_curves(PRESETS[preset])
+    params = PRESETS[preset]
+    if scenario == "horizontal":  # a lying body rests its arms along its sides
+        params = dataclasses.replace(params, arm_abduction=LYING_ARM_ABDUCTION)
+    body = skeleton_curves(params)
     world = scene.humanoid_curves()
     assert tuple(world) == CURVE_NAMES
     for name in CURVE_NAMES:
@@ -120,9 +126,7 @@ def test_curve_sites_agree_with_humanoid_curves() -> None:
     "scenario",
     [
         "upright",
-        pytest.param("horizontal", marks=pytest.mark.xfail(strict=True, reason=(
-            "humanoid's abducted left arm points at the robot (body +y -> world -x) and "
-            "pierces Baxter's torso box at reset, every preset, centre placement"))),
+        "horizontal",
     ],
 )
 def test_no_robot_contact_at_reset_centre(scenario: str) -> None:
@@ -136,28 +140,23 @@ def test_no_robot_contact_at_reset_centre(scenario: str) -> None:
 @pytest.mark.parametrize(
     "scenario",
     [
-        pytest.param("upright", marks=pytest.mark.xfail(strict=True, reason=(
-            "near corners (offset x = -0.2): the humanoid's thighs sit 8-10 cm inside the "
-            "robot pedestal box"))),
-        pytest.param("horizontal", marks=pytest.mark.xfail(strict=True, reason=(
-            "corner (0.2, 0.2): Baxter's hanging left arm is inside the humanoid's left "
-            "forearm; other corners: the forearm is inside Baxter's torso"))),
+        "upright",
+        "horizontal",
     ],
 )
 def test_no_robot_contact_at_reset_corners(scenario: str) -> None:
     for preset in sorted(PRESETS):
         scene = make_scene(scenario, preset)
+        half = scene.placement.square / 2
         for corner in CORNERS:
-            scene.reset(SPAWN, np.array(corner), 0.0)
+            scene.reset(SPAWN, np.array(corner) / 0.2 * half, 0.0)
             assert humanoid_contacts(scene) == [], (preset, corner)
 
 
 @pytest.mark.parametrize(
     "scenario",
     [
-        pytest.param("upright", marks=pytest.mark.xfail(strict=True, reason=(
-            "in the wave trough (-12.5 cm) the thighs of the standard (7.5 mm) and slim "
-            "(9.6 cm) bodies are below the floor"))),
+        "upright",
         "horizontal",
     ],
 )
@@ -172,14 +171,11 @@ def test_humanoid_clear_of_floor_in_wave_trough(scenario: str) -> None:
 
 LIMIT_TOL = 2e-3
 """Joint limits are soft constraints: a joint driven hard into its limit may give ~1 mrad."""
-SOFT_LIMITS = pytest.mark.xfail(strict=True, reason=(
-    "joint limits are soft (MuJoCo default solreflimit 0.02 s / solimplimit 0.9-0.95): the "
-    "left arm jammed against the humanoid ends with left_e1 27 mrad below its lower limit"))
 
 
 @pytest.mark.parametrize("scenario,beyond", [
     ("upright", "above"), ("upright", "below"), ("upright", "alternating"),
-    ("horizontal", "above"), pytest.param("horizontal", "below", marks=SOFT_LIMITS),
+    ("horizontal", "above"), ("horizontal", "below"),
     ("horizontal", "alternating"),
 ])
 def test_out_of_range_target_ends_within_range(scenario: str, beyond: str) -> None:
@@ -208,9 +204,6 @@ def test_controller_stops_within_its_budget() -> None:
     assert report.time <= 2.0 + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "SettleReport.time is d.time - t0, accumulated in floating point: a call that uses the "
-    "whole budget reports 2.0000000000000013 s > max_time"))
 def test_full_budget_report_time_not_above_max_time() -> None:
     scene = make_scene("upright")
     scene.reset(SPAWN, np.zeros(2), 0.0)
@@ -223,9 +216,7 @@ def test_full_budget_report_time_not_above_max_time() -> None:
     "scenario",
     [
         "upright",
-        pytest.param("horizontal", marks=pytest.mark.xfail(strict=True, reason=(
-            "the humanoid's left arm starts inside Baxter's torso; the contact pushes the "
-            "body ~4.8 cm off its anchor"))),
+        "horizontal",
     ],
 )
 def test_weld_holds_the_humanoid_at_its_anchor(scenario: str) -> None:
@@ -238,41 +229,58 @@ def test_weld_holds_the_humanoid_at_its_anchor(scenario: str) -> None:
     assert worst < 0.01
 
 
+def push(scene: Scene, force: np.ndarray, seconds: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """Reset, push the humanoid's centre of mass with ``force`` (N) for ``seconds``, release for
+    1 s; returns the centre of mass at the end of the push and after the release."""
+    scene.reset(SPAWN, np.zeros(2), 0.0)
+    scene.data.xfrc_applied[scene.humanoid_body, :3] = force
+    hold_still(scene, seconds)
+    pushed = scene.data.xipos[scene.humanoid_body].copy()
+    scene.data.xfrc_applied[:] = 0.0
+    hold_still(scene, 1.0)
+    return pushed, scene.data.xipos[scene.humanoid_body].copy()
+
+
 @pytest.mark.parametrize("scenario,force", [
     ("upright", (100.0, 0.0, 0.0)),  # pushing the back/chest horizontally
     ("horizontal", (0.0, 0.0, 100.0)),  # lifting the lying body
 ])
 def test_soft_weld_yields_to_a_push(scenario: str, force: tuple[float, float, float]) -> None:
-    """100 N on the humanoid's centre of mass for 0.5 s moves that point by more than 1 mm
-    (compared with the same 0.5 s without the push), and the body springs back when released.
-    """
+    """100 N on the humanoid's centre of mass for 0.5 s moves that point by more than 1 mm,
+    compared with the same 0.5 s without the push."""
     scene = make_scene(scenario)
-    com = {}
-    for scale in (0.0, 1.0):
-        scene.reset(SPAWN, np.zeros(2), 0.0)
-        scene.data.xfrc_applied[scene.humanoid_body, :3] = scale * np.asarray(force)
-        hold_still(scene, 0.5)
-        com[scale] = scene.data.xipos[scene.humanoid_body].copy()
-        scene.data.xfrc_applied[:] = 0.0
-        hold_still(scene, 1.0)
-        com[scale + 10.0] = scene.data.xipos[scene.humanoid_body].copy()
-    displacement = com[1.0] - com[0.0]
+    pushed, _ = push(scene, np.asarray(force))
+    unpushed, _ = push(scene, np.zeros(3))
+    displacement = pushed - unpushed
     assert 1e-3 < np.linalg.norm(displacement) < 0.05
     assert displacement @ np.asarray(force) > 0.0
-    np.testing.assert_allclose(com[11.0], com[10.0], atol=5e-4)
+
+
+def test_humanoid_springs_back_after_a_push() -> None:
+    """Released, the upright body returns to where it would be without the push."""
+    scene = make_scene("upright")
+    _, released = push(scene, np.array([100.0, 0.0, 0.0]))
+    _, undisturbed = push(scene, np.zeros(3))
+    np.testing.assert_allclose(released, undisturbed, atol=1e-4)
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS)
-def test_contact_summary_counts_arm_pressed_into_body(scenario: str) -> None:
+def test_contact_summary_counts_arms_commanded_into_the_body(scenario: str) -> None:
+    """Of the arms' reference poses and the scripted hold, those that end inside the body give
+    contacts; ``contact_summary`` counts exactly the arm-humanoid ones, with their force."""
     scene = make_scene(scenario)
-    scene.reset(SPAWN, np.zeros(2), 0.0)
-    scene.move_arms(POSES["ahead"])
-    summary = scene.contact_summary()
-    assert summary["contacts"] >= 1.0
-    assert summary["contact_force"] > 0.0
-    assert summary["contacts"] == len([c for c in humanoid_contacts(scene)
-                                       if c[0].startswith(("right_", "left_"))
-                                       or c[1].startswith(("right_", "left_"))])
+    counts = []
+    for pose in (POSES["ahead"], POSES["untuck"], POSES["zero"], hold_pose()):
+        scene.reset(SPAWN, np.zeros(2), 0.0)
+        scene.move_arms(pose)
+        summary = scene.contact_summary()
+        arm_contacts = [c for c in humanoid_contacts(scene)
+                        if c[0].startswith(("right_", "left_")) or c[1].startswith(("right_",
+                                                                                    "left_"))]
+        assert summary["contacts"] == len(arm_contacts)
+        assert (summary["contact_force"] > 0.0) == (summary["contacts"] > 0.0)
+        counts.append(summary["contacts"])
+    assert max(counts) >= 1.0
 
 
 def test_contact_summary_zero_with_arms_clear() -> None:

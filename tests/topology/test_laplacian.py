@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 from scipy.spatial import Delaunay
 from scipy.spatial.transform import Rotation
 
@@ -235,6 +236,25 @@ def test_38_points_all_in_one_plane_and_with_duplicates():
         assert np.isfinite(delta).all()
         np.testing.assert_allclose(delta, reference_laplacian(points, delaunay_edges(points)),
                                    atol=1e-12)
+
+
+@PROPS
+@given(
+    st.integers(0, 40).flatmap(
+        lambda n: arrays(np.float64, (n, 3), elements=st.sampled_from([0.0, 1.0, 2.0, 0.5]))
+    )
+)
+def test_degenerate_point_sets_never_fail(points):
+    # Small grids of a few values: duplicates, coplanar and collinear subsets, flat sets.
+    edges = delaunay_edges(points)
+    assert_valid_edges(edges, len(points))
+    delta = laplacian_coordinates(points)
+    assert delta.shape == points.shape and np.isfinite(delta).all()
+    np.testing.assert_allclose(delta, reference_laplacian(points, edges), atol=1e-12)
+    np.testing.assert_array_equal(delaunay_edges(points.copy()), edges)
+    if len(np.unique(points, axis=0)) >= 2:
+        assert len(edges) >= len(points) - 1  # connected enough: every point has a neighbour
+        assert np.array_equal(np.unique(edges), np.arange(len(points)))
 
 
 # --- laplacian_coordinates -----------------------------------------------------------------

@@ -3,8 +3,6 @@ link invariants, symmetries, degenerate pairs, bad input and the numpy/numba bac
 
 from __future__ import annotations
 
-import importlib.util
-
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -15,7 +13,12 @@ from scipy.spatial.transform import Rotation
 from wam.topology import gli, linking, writhe_matrix
 from wam.topology import writhe as writhe_mod
 
-HAS_NUMBA = importlib.util.find_spec("numba") is not None
+try:
+    import numba  # noqa: F401
+
+    HAS_NUMBA = True
+except ImportError:
+    HAS_NUMBA = False
 PROPS = settings(max_examples=60, deadline=None)
 
 coords = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
@@ -163,6 +166,7 @@ def test_gli_broadcasts_and_returns_float64():
     assert out.shape == (5, 4) and out.dtype == np.float64
     assert out[2, 3] == pytest.approx(float(gli(a0[2, 0], a1[2, 0], b0[0, 3], b1[0, 3])), abs=1e-15)
     assert gli(a0[0, 0], a1[0, 0], b0[0, 0], b1[0, 0]).shape == ()
+    assert gli(np.zeros((0, 3)), np.ones(3), b0[0, 0], b1[0, 0]).shape == (0,)
 
 
 # --- links ---------------------------------------------------------------------------------
@@ -364,6 +368,17 @@ def test_extreme_magnitudes_stay_finite(factor, backend):
     np.testing.assert_allclose(out, ref, atol=1e-12)
     np.testing.assert_allclose(gli(p[:-1, None] * factor, p[1:, None] * factor,
                                    q[None, :-1] * factor, q[None, 1:] * factor), ref, atol=1e-12)
+
+
+@pytest.mark.parametrize("factor", [1e-12, 1e-60, 1e-90])
+def test_tiny_features_next_to_a_far_point(factor, backend):
+    # One far point sets the scale; the tiny polylines keep their own, exact GLI values.
+    rng = np.random.default_rng(10)
+    p, q = rng.normal(size=(6, 3)), rng.normal(size=(5, 3)) + [0, 0, 1]
+    far = np.concatenate((p * factor, [[1.0, 1.0, 1.0]]))
+    out = writhe_matrix(far, q * factor)
+    assert np.isfinite(out).all()
+    np.testing.assert_allclose(out[:-1], writhe_matrix(p, q), atol=1e-12)
 
 
 def test_all_points_identical_gives_zero_matrix(backend):

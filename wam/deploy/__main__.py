@@ -77,8 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         controller = HoldingController.load(args.policy, args.config)
-    except (OSError, ValueError) as error:
-        print(f"error: {_one_line(error)}", file=sys.stderr)
+    except Exception as error:  # any load failure is one line at the CLI boundary
+        print(f"error: cannot load the policy: {_one_line(error)}", file=sys.stderr)
         return 2
     return serve(controller, sys.stdin, sys.stdout, sys.stderr)
 

@@ -45,13 +45,15 @@ JOINT_TOLERANCE = 0.05
 
 BASE_OFFSET = np.array([0.0, 0.0, TORSO_HEIGHT])
 """Simulator world frame minus Baxter base frame (metres)."""
+BASE_OFFSET.setflags(write=False)
 
 
 class BaxterKinematics:
     """Forward kinematics of the stand-alone Baxter model: joint angles → robot curves.
 
     The model is compiled once; ``curves`` sets the arm joints' qpos, runs ``mj_kinematics`` and
-    reads the curve sites, giving the same points as ``Scene.robot_curves`` (world frame).
+    reads the curve sites: the points ``Scene.robot_curves`` gives (world frame) when the
+    scene's kinematics are current.
     """
 
     def __init__(self) -> None:

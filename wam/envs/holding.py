@@ -206,8 +206,10 @@ class HoldingEnv(gym.Env):
         report = self.scene.move_arms(target)
         self._t += 1
         if not (report.stable and self.scene.is_finite()):
-            info = {"linking": self._linking, "success": False, "unstable": True, "step": self._t,
-                    "settle_time": report.time, "settled": False}
+            info = {"linking": self._linking, "terms": {}, "z_r": 0.0, "z_l": 0.0,
+                    "success": False, "is_success": False, "unstable": True, "step": self._t,
+                    "settle_time": report.time, "settled": False, "contacts": 0.0,
+                    "contact_force": 0.0}
             return self._last_obs, 0.0, True, False, info
         rep, robot, human = self._measure()
         info = self._info(rep, robot)

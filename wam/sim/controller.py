@@ -97,11 +97,11 @@ class JointController:
             mujoco.mj_step(m, d, nstep=chunk)
             substeps += chunk
             if not (np.isfinite(d.qacc).all() and np.abs(d.qvel).max() < 1e3):
-                return SettleReport(d.time - t0, False, False, substeps)
+                return SettleReport(substeps * m.opt.timestep, False, False, substeps)
             since_arrival = d.time - t0 - arrival
             if since_arrival >= 0.0:
                 slow = np.abs(d.qvel[self.qvel_idx]).max() < p.settle_velocity
                 if slow or since_arrival >= p.hold_time:
                     settled = True
                     break
-        return SettleReport(d.time - t0, settled, True, substeps)
+        return SettleReport(substeps * m.opt.timestep, settled, True, substeps)

@@ -8,6 +8,7 @@ controller, read the skeleton curves. It knows nothing of reinforcement learning
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import mujoco
@@ -26,6 +27,9 @@ from wam.sim.humanoid import (
 from wam.sim.motion import AnchorMotion, MotionParams
 
 SCENARIOS = ("upright", "horizontal")
+LYING_ARM_ABDUCTION = 0.25
+"""A lying body rests its arms along its sides (the floating pose's spread arms would reach
+into the robot); ``arm_abduction`` of the body parameters is the upright, floating pose."""
 
 
 @dataclass(frozen=True)
@@ -44,7 +48,7 @@ class Placement:
 
 DEFAULT_PLACEMENTS = {
     "upright": Placement(x=0.65, y=0.0, z=1.15),
-    "horizontal": Placement(x=0.60, y=-0.26, z=0.95),
+    "horizontal": Placement(x=0.72, y=-0.26, z=0.95, square=0.20),
 }
 
 
@@ -90,6 +94,8 @@ class Scene:
         if scenario not in SCENARIOS:
             raise ValueError(f"scenario={scenario!r} is not known; allowed: {', '.join(SCENARIOS)}")
         humanoid.validate()
+        if scenario == "horizontal":
+            humanoid = dataclasses.replace(humanoid, arm_abduction=LYING_ARM_ABDUCTION)
         self.humanoid = humanoid
         self.scenario = scenario
         self.motion_params = motion or MotionParams()
@@ -135,6 +141,7 @@ class Scene:
         anchor = spec.worldbody.add_body(name="anchor", mocap=True)
         anchor.add_site(name="anchor_site", size=[0.02, 0, 0], rgba=[0.2, 0.8, 0.9, 0.4], group=4)
         add_humanoid(spec, humanoid)
+        spec.add_exclude(bodyname1="world", bodyname2="humanoid")
         weld = spec.add_equality(name="anchor_weld", type=mujoco.mjtEq.mjEQ_WELD,
                                  name1="anchor", name2="humanoid")
         weld.objtype = mujoco.mjtObj.mjOBJ_BODY
@@ -174,7 +181,9 @@ class Scene:
     # --- stepping and reading -------------------------------------------------------------
     def move_arms(self, target: np.ndarray) -> SettleReport:
         """Run the joint controller towards ``target`` (clipped to the joint ranges)."""
-        return self.controller.move_to(target)
+        report = self.controller.move_to(target)
+        mujoco.mj_forward(self.model, self.data)
+        return report
 
     def arm_qpos(self) -> np.ndarray:
         """The 14 arm joint angles, right s0..w2 then left s0..w2."""

@@ -20,7 +20,9 @@ Conventions
 -----------
 * Sign: a right-handed Hopf link has ``linking = +1``: ring A counter-clockwise in the xy-plane
   seen from +z, ring B passing through A's disk in the +z direction. Reversing either ring gives
-  −1. The sign of ``gli`` is the sign of ``((a1 − a0) × (b1 − b0))·(a0 − b0)``.
+  −1. The sign of ``gli`` is the sign of ``((a1 − a0) × (b1 − b0))·(a0 − b0)``. The (2,4) torus
+  link with components ``θ = t``, ``φ = 2t + kπ`` (k = 0, 1; point
+  ``((2 + cos φ) cos θ, (2 + cos φ) sin θ, sin φ)``, both with increasing t) has linking −2.
 * ``gli(A, B) == gli(B, A)`` (swapping the two segments); reversing one segment flips the sign;
   ``|gli| < 1/2``; so ``writhe_matrix(q, p) == writhe_matrix(p, q).T``.
 * Coplanar pairs give exactly 0.0: parallel, collinear, touching, sharing an endpoint or of zero

@@ -3,8 +3,8 @@
 Same closed form and coplanarity test as ``wam.topology.writhe`` (see there), written as a
 loop over segment pairs with the dot products taken directly from the corner vectors. The two
 half angles are added as one complex product, ``atan2(T (d1 + d2), d1 d2 − T²)``, which is exact
-because the total half angle lies in ``(−π, π)``; the prepared input (coordinates in (-1, 1))
-keeps the sixth-order terms far from overflow.
+because the total half angle lies in ``(−π, π)``; ``T, d1, d2`` are first divided by the largest
+of them, so the products neither overflow nor underflow.
 """
 
 from __future__ import annotations
@@ -67,5 +67,7 @@ def writhe_kernel(x: np.ndarray, n: int, tol: float) -> np.ndarray:
             d34 = u3x * u4x + u3y * u4y + u3z * u4z
             e1 = r1 * r2 * r3 + d12 * r3 + d13 * r2 + d23 * r1
             e2 = r1 * r3 * r4 + d13 * r4 + d14 * r3 + d34 * r1
+            h = max(abs(e1), abs(e2), abs(t))  # > 0: t passed the test; no underflow below
+            t, e1, e2 = t / h, e1 / h, e2 / h
             out[i, j] = math.atan2(t * (e1 + e2), e1 * e2 - t * t) * _INV_TWO_PI
     return out

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import Delaunay, QhullError
+from scipy.spatial import Delaunay, QhullError, cKDTree
 
 __all__ = ["delaunay_edges", "laplacian_coordinates"]
 
@@ -119,9 +119,8 @@ def _triangulate(coords: NDArray[np.float64]) -> NDArray[np.int64] | None:
         return edges
     vertices = np.flatnonzero(used)
     extra = np.flatnonzero(~used)
-    diff = coords[extra, None, :] - coords[None, vertices, :]
-    nearest = vertices[np.argmin(np.einsum("ijk,ijk->ij", diff, diff), axis=1)]
-    return _attach(edges, extra, nearest, m)
+    _, nearest = cKDTree(coords[vertices]).query(coords[extra])
+    return _attach(edges, extra, vertices[nearest], m)
 
 
 def _chain(coords: NDArray[np.float64], direction: NDArray[np.float64]) -> NDArray[np.int64]:

@@ -89,6 +89,8 @@ def gli(a0: ArrayLike, a1: ArrayLike, b0: ArrayLike, b1: ArrayLike) -> NDArray[n
         raise ValueError(
             f"a0, a1, b0, b1 must broadcast to a common shape (..., 3), got {shapes}"
         ) from None
+    if a0_.size == 0:
+        return np.zeros(a0_.shape[:-1])
     amax = max((float(np.abs(a).max()) for a in arrays if a.size), default=0.0)
     if amax > 0.0:  # exact power-of-two scaling into (-1, 1): differences cannot overflow
         exponent = -math.frexp(amax)[1]
@@ -139,14 +141,15 @@ def _writhe_numpy(x: NDArray[np.float64], n: int) -> NDArray[np.float64]:
     Only coordinate differences enter, so the result does not depend on the origin.
     """
     xt = np.ascontiguousarray(x.T)  # (3, N) component-major: contiguous (n+1, m+1) planes
-    seg = x[1:] - x[:-1]  # segment vectors; row n (q[0] - p[n]) is unused
-    len2 = np.einsum("ia,ia->i", seg, seg)
+    seg = xt[:, 1:] - xt[:, :-1]  # (3, N-1) segment vectors; column n (q[0] - p[n]) is unused
+    len2 = np.einsum("ai,ai->i", seg, seg)
     # Corner vectors R = p_k - q_l on the grid, their squared lengths and distances.
     d = xt[:, : n + 1, None] - xt[:, None, n + 1 :]  # (3, n+1, m+1)
     s = np.einsum("aij,aij->ij", d, d)
     r = np.sqrt(s)
-    # 2T = R1·(2 da × db): (n, 3, m) cross products from one batched matmul.
-    cross2 = (seg[:n] @ _LEVI_CIVITA_X2).reshape(n, 3, 3) @ seg[n + 1 :].T
+    # 2T = R1·(2 da × db): the (n, 3, m) cross products from one matrix product.
+    cross2 = (seg[:, :n].T @ _LEVI_CIVITA_X2).reshape(3 * n, 3) @ seg[:, n + 1 :]
+    cross2 = cross2.reshape(n, 3, -1)
     t2 = np.einsum("aij,iaj->ij", d[:, :-1, :-1], cross2)
     g = np.einsum("aij,aij->ij", d[:, :-1, :-1], d[:, 1:, 1:])  # R1·R3
     g += g
@@ -164,7 +167,7 @@ def _writhe_numpy(x: NDArray[np.float64], n: int) -> NDArray[np.float64]:
     d2 += r3 * wh[:-1]
     out = np.arctan2(t2, d1)
     out += np.arctan2(t2, d2)
-    seg_max = np.abs(seg).max(axis=1)  # max norms, as in gli
+    seg_max = np.abs(seg).max(axis=0)  # max norms, as in gli
     thr = (seg_max[:n, None] * (2.0 * COPLANAR_TOL)) * seg_max[n + 1 :]
     thr *= rv[:, :-1] + rv[:, 1:]
     thr += _TINY

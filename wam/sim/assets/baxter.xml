@@ -37,7 +37,8 @@
 
   <default>
     <default class="baxter">
-      <joint type="hinge" damping="0.7" armature="0.01"/>
+      <joint type="hinge" damping="0.7" armature="0.01" solreflimit="0.008 1"
+             solimplimit="0.99 0.999 0.001"/>
       <geom type="capsule" size="0.06" material="baxter_red" condim="3"/>
       <site type="sphere" size="0.015" group="3" material="curve_site"/>
       <position dampratio="1"/>

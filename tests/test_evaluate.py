@@ -1,0 +1,207 @@
+"""``python -m wam.evaluate`` on a tiny trained run: the files of every protocol, determinism,
+bad arguments, and evaluating a folder of runs."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pandas as pd
+import pytest
+
+if TYPE_CHECKING:
+    from conftest import Cli, TinyRun
+
+RUN_REL = Path("upright-standard-wl-sigma0.0") / "seed=0"
+FULL_ARGS = ("batches=2", "episodes=4", "sigmas=[0.0,0.3]", "n_envs=2")
+CONDITIONS = ["standard", "slim", "stout", "floating"]
+LINKING_REF = 1.5
+STEPS = 10
+
+
+def quoted(path: Path) -> str:
+    """A path as a quoted Hydra value: run directories contain ``=`` (``seed=0``)."""
+    return f"'{path}'"
+
+
+def copy_run(run_dir: Path, dest: Path, *, complete: bool = True) -> Path:
+    """Copy a trained run (without ``eval/``; without ``summary.json`` unless ``complete``)."""
+    ignored = ["eval"] + ([] if complete else ["summary.json"])
+    shutil.copytree(run_dir, dest, ignore=shutil.ignore_patterns(*ignored))
+    return dest
+
+
+def evaluate(cli: Cli, run_dir: Path, *args: str) -> subprocess.CompletedProcess:
+    """``python -m wam.evaluate run_dir=<run_dir> args...``; it must succeed."""
+    proc = cli("evaluate", f"run_dir={quoted(run_dir)}", *args, timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+@pytest.fixture(scope="module")
+def evaluated(cli: Cli, tiny_run: TinyRun, tmp_path_factory: pytest.TempPathFactory,
+              ) -> tuple[Path, subprocess.CompletedProcess]:
+    """A copy of the tiny run evaluated with every protocol; its ``eval/`` folder and output."""
+    run_dir = copy_run(tiny_run.run_dir, tmp_path_factory.mktemp("evaluated") / RUN_REL)
+    proc = evaluate(cli, run_dir, *FULL_ARGS)
+    return run_dir / "eval", proc
+
+
+def test_success_csv(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
+    frame = pd.read_csv(evaluated[0] / "success.csv")
+    assert list(frame.columns) == ["condition", "batch", "episode", "final_linking", "success"]
+    assert frame["condition"].drop_duplicates().tolist() == CONDITIONS
+    for _, rows in frame.groupby("condition"):
+        pairs = sorted(zip(rows["batch"], rows["episode"], strict=True))
+        assert pairs == [(b, k) for b in range(2) for k in range(4)]
+    assert set(frame["success"]) <= {0, 1}
+    assert (frame["success"] == (frame["final_linking"] > LINKING_REF).astype(int)).all()
+    assert np.isfinite(frame["final_linking"]).all()
+
+
+def test_noise_csv(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
+    frame = pd.read_csv(evaluated[0] / "noise.csv")
+    assert list(frame.columns) == ["sigma", "episode", "step", "linking"]
+    assert sorted(frame["sigma"].unique()) == [0.0, 0.3]
+    for _, rows in frame.groupby(["sigma", "episode"]):
+        assert rows["step"].tolist() == list(range(STEPS + 1))
+    assert sorted(frame["episode"].unique()) == [0, 1, 2, 3]
+    assert len(frame) == 2 * 4 * (STEPS + 1)
+    clean = frame[frame["sigma"] == 0.0]
+    noisy = frame[frame["sigma"] == 0.3]
+    assert clean[clean["step"] == 0]["linking"].tolist() == noisy[noisy["step"] == 0][
+        "linking"].tolist(), "Γ at the reset uses the true geometry, whatever the noise"
+
+
+def test_holds_json_and_pictures(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
+    out, proc = evaluated
+    holds = json.loads((out / "holds.json").read_text())
+    if not holds and "could not render" in proc.stderr:
+        pytest.skip("no OpenGL here: the holds are not rendered")
+    assert list(holds) == CONDITIONS
+    for condition, hold in holds.items():
+        assert hold["image"] == f"holds/{condition}.png"
+        assert np.isfinite(hold["linking"])
+        png = (out / hold["image"]).read_bytes()
+        assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 1000
+    assert sorted(p.name for p in (out / "holds").iterdir()) == sorted(
+        f"{c}.png" for c in CONDITIONS)
+
+
+def test_matrices_npz(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
+    with np.load(evaluated[0] / "matrices.npz") as data:
+        assert data["writhe_first"].shape == (20, 14)
+        assert data["writhe_final"].shape == (20, 14)
+        assert data["laplacian_first"].shape == (38, 3)
+        assert data["laplacian_final"].shape == (38, 3)
+        assert data["linking_first"].shape == data["linking_final"].shape == ()
+        assert all(np.isfinite(data[k]).all() for k in data.files)
+
+
+def test_meta_json(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
+    out, proc = evaluated
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["protocols"] == ["success", "floating", "noise", "pictures"]
+    assert (meta["batches"], meta["episodes"]) == (2, 4)
+    assert meta["command"].startswith("python -m wam.evaluate run_dir=")
+    assert meta["git_commit"] and meta["machine"] and meta["wall_time_s"] > 0
+    assert f"evaluated {out.parent}" in proc.stdout
+    assert [p.name for p in out.iterdir() if p.name.startswith(".")] == []
+
+
+@pytest.mark.slow
+def test_evaluation_is_deterministic(cli: Cli, evaluated: tuple[Path, subprocess.CompletedProcess],
+                                     tmp_path: Path) -> None:
+    out = evaluated[0]
+    before = {name: (out / name).read_bytes() for name in ("success.csv", "noise.csv")}
+    again = copy_run(out.parent, tmp_path / RUN_REL)
+    evaluate(cli, again, *FULL_ARGS)
+    for name, content in before.items():
+        assert (again / "eval" / name).read_bytes() == content, name
+    with np.load(out / "matrices.npz") as a, np.load(again / "eval" / "matrices.npz") as b:
+        for key in a.files:
+            np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_folder_of_runs_evaluates_every_complete_run(
+        cli: Cli, tiny_run: TinyRun, evaluated: tuple[Path, subprocess.CompletedProcess],
+        tmp_path: Path) -> None:
+    """Two copies of the run, an incomplete one and sweep bookkeeping below an experiment: the
+    two complete runs are evaluated, identically, and agree with the full evaluation (the same
+    seeds give the same episodes, so this is also a determinism check across invocations)."""
+    experiment = tmp_path / "experiment"
+    runs = [copy_run(tiny_run.run_dir, experiment / "upright-standard-wl-sigma0.0" / f"seed={s}")
+            for s in (0, 1)]
+    incomplete = copy_run(tiny_run.run_dir, experiment / "upright-standard-w-sigma0.0" / "seed=0",
+                          complete=False)
+    bookkeeping = copy_run(tiny_run.run_dir, experiment / ".sweeps" / "0")
+    proc = evaluate(cli, experiment, "protocols=[noise]", "episodes=2", "sigmas=[0.3]",
+                    "n_envs=2")
+    assert proc.stdout.count("evaluated ") == 2
+    assert not (incomplete / "eval").exists() and not (bookkeeping / "eval").exists()
+    for run in runs:
+        assert f"evaluated {run}" in proc.stdout
+        assert sorted(p.name for p in (run / "eval").iterdir()) == ["meta.json", "noise.csv"]
+        assert json.loads((run / "eval" / "meta.json").read_text())["protocols"] == ["noise"]
+    noise = [(run / "eval" / "noise.csv").read_bytes() for run in runs]
+    assert noise[0] == noise[1]
+
+    frame = pd.read_csv(runs[0] / "eval" / "noise.csv")
+    full = pd.read_csv(evaluated[0] / "noise.csv")
+    subset = full[(full["sigma"] == 0.3) & (full["episode"] < 2)].reset_index(drop=True)
+    pd.testing.assert_frame_equal(frame, subset, check_exact=True)
+
+
+# --- bad arguments -----------------------------------------------------------------------------
+
+
+def check_one_line_error(proc: subprocess.CompletedProcess, *words: str) -> None:
+    """Exit code 2 and a single stderr line naming ``words``."""
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+def test_missing_run_dir_fails_with_one_line(cli: Cli, tmp_path: Path) -> None:
+    missing = tmp_path / "no_such_run"
+    check_one_line_error(cli("evaluate", f"run_dir={quoted(missing)}"), "run_dir=",
+                         str(missing), "does not exist")
+    assert not missing.exists()
+
+
+def test_unknown_protocol_fails_with_one_line(cli: Cli, tmp_path: Path) -> None:
+    check_one_line_error(cli("evaluate", f"run_dir={quoted(tmp_path)}", "protocols=[foo]"),
+                         "protocols='foo'", "success, floating, noise, pictures")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_folder_without_complete_runs_fails_with_one_line(cli: Cli, tiny_run: TinyRun,
+                                                          tmp_path: Path) -> None:
+    incomplete = copy_run(tiny_run.run_dir, tmp_path / RUN_REL, complete=False)
+    check_one_line_error(cli("evaluate", f"run_dir={quoted(tmp_path)}"), "no complete run",
+                         str(tmp_path))
+    assert not (incomplete / "eval").exists()
+
+
+@pytest.mark.slow
+def test_no_run_dir_fails_with_one_line(cli: Cli) -> None:
+    check_one_line_error(cli("evaluate"), "run_dir=None")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bug: the documented form `python -m wam.evaluate run_dir=runs/.../seed=0` (README.md, "
+    "conf/evaluate.yaml, wam/evaluate.py docstring; wam/reproduce.py builds it too) is a Hydra "
+    "grammar error because the value holds '='; it works only quoted: run_dir='.../seed=0'"))
+def test_unquoted_run_dir_as_documented(cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
+    run_dir = copy_run(tiny_run.run_dir, tmp_path / RUN_REL)
+    proc = cli("evaluate", f"run_dir={run_dir}", "protocols=[success]", "batches=1",
+               "episodes=1", "n_envs=1")
+    assert proc.returncode == 0, proc.stderr
+    assert (run_dir / "eval" / "success.csv").exists()

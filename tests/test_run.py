@@ -1,0 +1,331 @@
+"""``python -m wam.run`` end to end: artefacts of a tiny run, skipping, determinism, resuming after
+SIGINT / SIGTERM / kill -9, and the ``paper`` algorithm preset."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import pandas as pd
+import pytest
+from omegaconf import OmegaConf
+
+if TYPE_CHECKING:
+    from conftest import Cli, TinyRun
+
+EPISODE_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_linking", "success",
+                  "wall_time"]
+EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
+STEPS = 10  # env.max_steps: every episode has exactly 10 steps
+LINKING_REF = 1.5
+
+
+def snapshot(root: Path) -> dict[str, tuple[int, bytes]]:
+    """Every file below ``root`` with its modification time and content."""
+    return {str(p.relative_to(root)): (p.stat().st_mtime_ns, p.read_bytes())
+            for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def copy_run(run_dir: Path, dest: Path) -> Path:
+    """Copy a run directory (without any ``eval/`` folder) to ``dest``; return ``dest``."""
+    shutil.copytree(run_dir, dest, ignore=shutil.ignore_patterns("eval"))
+    return dest
+
+
+# --- artefacts of a tiny run -------------------------------------------------------------------
+
+
+def test_tiny_run_writes_config(tiny_run: TinyRun) -> None:
+    cfg = OmegaConf.load(tiny_run.run_dir / "config.yaml")
+    assert type(cfg.seed) is int and cfg.seed == 0
+    assert cfg.runs_root == str(tiny_run.runs_root)
+    assert (cfg.scenario.name, cfg.body.name, cfg.obs.name) == ("upright", "standard", "wl")
+    assert cfg.train.episodes == 32 and cfg.algo.n_envs == 2 and cfg.algo.vec_env == "dummy"
+    assert f"done: {tiny_run.run_dir}" in tiny_run.stdout
+
+
+def test_tiny_run_writes_checkpoints(tiny_run: TinyRun) -> None:
+    ckpt = tiny_run.run_dir / "checkpoints"
+    state = json.loads((ckpt / "state.json").read_text())
+    assert state["episodes"] == 32
+    assert state["timesteps"] == 32 * STEPS
+    assert state["checkpoint"] == "episode_000032.zip"
+    assert (ckpt / state["checkpoint"]).stat().st_size > 0
+    assert (ckpt / "episode_000016.zip").exists()
+    assert state["wall_time"] > 0
+    leftovers = [p.name for p in tiny_run.run_dir.rglob(".*") if p.is_file()]
+    assert leftovers == []
+
+
+def test_tiny_run_writes_tensorboard_events(tiny_run: TinyRun) -> None:
+    events = list((tiny_run.run_dir / "tb").rglob("events.out.tfevents.*"))
+    assert events and all(e.stat().st_size > 0 for e in events)
+
+
+def test_tiny_run_episode_log(tiny_run: TinyRun) -> None:
+    frame = pd.read_csv(tiny_run.run_dir / "episodes.csv")
+    assert list(frame.columns) == EPISODE_FIELDS
+    assert frame["episode"].tolist() == list(range(1, 33))
+    # Two lock-step envs finish episodes 2k-1 and 2k on the same step, at 2k episodes' worth
+    # of timesteps; at every rollout boundary timesteps = 10 * episode.
+    n_envs = 2
+    expected = [STEPS * n_envs * math.ceil(e / n_envs) for e in frame["episode"]]
+    assert frame["timesteps"].tolist() == expected
+    even = frame[frame["episode"] % n_envs == 0]
+    assert (even["timesteps"] == STEPS * even["episode"]).all()
+    assert frame["reward_sum"].to_numpy() == pytest.approx(STEPS * frame["reward_mean"].to_numpy())
+    assert set(frame["success"]) <= {0, 1}
+    assert ((frame["final_linking"] > LINKING_REF).astype(int) == frame["success"]).all()
+    assert frame["wall_time"].is_monotonic_increasing and (frame["wall_time"] >= 0).all()
+    assert frame.notna().all().all()
+
+
+def test_tiny_run_online_eval_log(tiny_run: TinyRun) -> None:
+    frame = pd.read_csv(tiny_run.run_dir / "online_eval.csv")
+    assert list(frame.columns) == EVAL_FIELDS
+    assert frame["episode"].tolist() == [0, 16]
+    assert (frame["n"] == 1).all()
+    assert frame["success_rate"].between(0, 1).all()
+    assert frame["linking"].notna().all()
+
+
+def test_tiny_run_final_model_loads(tiny_run: TinyRun) -> None:
+    from sb3_contrib import RecurrentPPO
+
+    from wam.agents.policy import TopologyLstmPolicy
+
+    model = RecurrentPPO.load(tiny_run.run_dir / "final_model.zip", device="cpu")
+    assert isinstance(model.policy, TopologyLstmPolicy)
+    assert set(model.observation_space.spaces) == {"writhe", "laplacian"}
+    assert model.num_timesteps == 32 * STEPS
+
+
+def test_tiny_run_summary(tiny_run: TinyRun) -> None:
+    summary = json.loads((tiny_run.run_dir / "summary.json").read_text())
+    assert 0.0 <= summary["success_rate"] <= 1.0
+    assert summary["episodes"] == 32
+    assert summary["timesteps"] == 32 * STEPS
+    assert summary["final_eval_episodes"] == 4
+    assert (summary["scenario"], summary["body"], summary["obs"], summary["seed"]) == (
+        "upright", "standard", "wl", 0)
+    assert isinstance(summary["git_commit"], str) and summary["git_commit"]
+    assert isinstance(summary["machine"], str) and summary["machine"]
+    assert {"wam", "torch", "mujoco", "stable-baselines3"} <= set(summary["versions"])
+    assert summary["wall_time_s"] > 0
+    assert math.isfinite(summary["final_linking_mean"])
+    assert summary["command"].startswith("python -m wam.run ")
+
+
+def test_rerun_of_a_complete_run_skips_and_changes_nothing(cli: Cli, tiny_run: TinyRun) -> None:
+    before = snapshot(tiny_run.run_dir)
+    proc = cli("run", *tiny_run.args)
+    assert proc.returncode == 0, proc.stderr
+    assert f"skipped: {tiny_run.run_dir}" in proc.stdout
+    assert snapshot(tiny_run.run_dir) == before
+    assert sorted(p.name for p in tiny_run.runs_root.iterdir()) == ["default"]
+
+
+# --- determinism -------------------------------------------------------------------------------
+
+
+def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
+                                                   train_run: Callable[..., TinyRun],
+                                                   tmp_path: Path) -> None:
+    again = train_run(tmp_path / "again")
+    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, again))
+    columns = [c for c in EPISODE_FIELDS if c != "wall_time"]
+    pd.testing.assert_frame_equal(first[columns], second[columns], check_exact=True)
+    assert (tiny_run.run_dir / "online_eval.csv").read_bytes() == (
+        again.run_dir / "online_eval.csv").read_bytes()
+    s1, s2 = (json.loads((r.run_dir / "summary.json").read_text()) for r in (tiny_run, again))
+    assert s1["success_rate"] == s2["success_rate"]
+    assert s1["final_linking_mean"] == s2["final_linking_mean"]
+
+
+def test_different_seed_gives_different_logs(tiny_run: TinyRun,
+                                             train_run: Callable[..., TinyRun],
+                                             tmp_path: Path) -> None:
+    other = train_run(tmp_path, "seed=1")
+    assert other.run_dir == tmp_path / "default" / "upright-standard-wl-sigma0.0" / "seed=1"
+    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, other))
+    assert first["episode"].tolist() == second["episode"].tolist()
+    assert first["reward_sum"].tolist() != second["reward_sum"].tolist()
+    assert first["final_linking"].tolist() != second["final_linking"].tolist()
+
+
+# --- resume ------------------------------------------------------------------------------------
+
+RESUME_EPISODES = 96
+
+
+def wait_for_checkpoint(state_path: Path, proc: subprocess.Popen, episodes: int,
+                        timeout: float = 300) -> dict[str, Any]:
+    """Poll ``state.json`` until it records at least ``episodes``; return it."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if state_path.exists():
+            state = json.loads(state_path.read_text())
+            if state["episodes"] >= episodes:
+                return state
+        assert proc.poll() is None, "training ended before the first checkpoint"
+        time.sleep(0.05)
+    raise AssertionError(f"no checkpoint with {episodes} episodes after {timeout} s")
+
+
+@pytest.fixture(scope="module", params=["SIGINT", "SIGTERM", "SIGKILL"])
+def resumed(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory,
+            tiny_args: tuple[str, ...], wam_cmd: Callable[..., list[str]],
+            wam_env: dict[str, str], repo_root: Path) -> dict[str, Any]:
+    """A 96-episode run stopped by a signal after its first checkpoint, then resumed."""
+    sig = getattr(signal, request.param)
+    runs_root = tmp_path_factory.mktemp(f"resume_{request.param}")
+    args = (f"runs_root={runs_root}", *tiny_args, f"train.episodes={RESUME_EPISODES}",
+            "train.checkpoint_every=16")
+    run_dir = runs_root / "default" / "upright-standard-wl-sigma0.0" / "seed=0"
+    log = runs_root / "first.log"
+    with log.open("w") as out:
+        proc = subprocess.Popen(wam_cmd("run", *args), cwd=repo_root, env=wam_env, stdout=out,
+                                stderr=subprocess.STDOUT, text=True)
+        try:
+            seen = wait_for_checkpoint(run_dir / "checkpoints" / "state.json", proc, 16)
+            proc.send_signal(sig)
+            returncode = proc.wait(timeout=120)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    stopped = json.loads((run_dir / "checkpoints" / "state.json").read_text())
+    summary_after_stop = (run_dir / "summary.json").exists()
+    second = subprocess.run(wam_cmd("run", *args), cwd=repo_root, env=wam_env,
+                            capture_output=True, text=True, timeout=900)
+    return {"signal": request.param, "returncode": returncode, "seen": seen, "stopped": stopped,
+            "summary_after_stop": summary_after_stop, "first_log": log.read_text(),
+            "second": second, "run_dir": run_dir}
+
+
+@pytest.mark.slow
+def test_signal_stops_the_run_with_a_checkpoint(resumed: dict[str, Any]) -> None:
+    assert not resumed["summary_after_stop"], "the run finished before the signal"
+    if resumed["signal"] == "SIGKILL":
+        assert resumed["returncode"] == -signal.SIGKILL
+        assert resumed["stopped"]["episodes"] >= 16
+    else:
+        assert resumed["returncode"] == 130, resumed["first_log"]
+        assert resumed["stopped"]["episodes"] >= resumed["seen"]["episodes"]
+        assert "interrupted at episode" in resumed["first_log"]
+    run_dir = resumed["run_dir"]
+    assert (run_dir / "checkpoints" / resumed["stopped"]["checkpoint"]).exists()
+
+
+@pytest.mark.slow
+def test_rerun_after_a_signal_completes_the_run(resumed: dict[str, Any]) -> None:
+    second, run_dir = resumed["second"], resumed["run_dir"]
+    assert second.returncode == 0, second.stderr
+    assert f"resuming {run_dir} from episode {resumed['stopped']['episodes']}" in second.stdout
+    episodes = pd.read_csv(run_dir / "episodes.csv")
+    assert episodes["episode"].tolist() == list(range(1, RESUME_EPISODES + 1))
+    evals = pd.read_csv(run_dir / "online_eval.csv")["episode"].tolist()
+    assert evals[0] == 0
+    assert all(a < b for a, b in zip(evals, evals[1:], strict=False))
+    assert evals == list(range(0, RESUME_EPISODES, 16))
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["episodes"] == RESUME_EPISODES
+    assert json.loads((run_dir / "checkpoints" / "state.json").read_text())["episodes"] == 96
+
+
+@pytest.mark.slow
+def test_resumed_run_counts_only_completed_timesteps(resumed: dict[str, Any],
+                                                     request: pytest.FixtureRequest) -> None:
+    """After the resume, timesteps still equal 10 steps per episode of training."""
+    if resumed["signal"] != "SIGKILL":
+        request.applymarker(pytest.mark.xfail(strict=True, reason=(
+            "bug: the checkpoint written on SIGINT/SIGTERM keeps model.num_timesteps of the "
+            "aborted rollout (wam/run.py train(), monitor.checkpoint() after stopped_early)")))
+    run_dir = resumed["run_dir"]
+    assert resumed["stopped"]["timesteps"] == STEPS * resumed["stopped"]["episodes"]
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["timesteps"] == STEPS * RESUME_EPISODES
+    episodes = pd.read_csv(run_dir / "episodes.csv")
+    even = episodes[episodes["episode"] % 2 == 0]
+    assert (even["timesteps"] == STEPS * even["episode"]).all()
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bug: a run whose training finished but has no summary.json (killed during the final "
+    "evaluation) cannot be resumed: wam/run.py train() calls monitor.checkpoint() although "
+    "learn() never ran, AttributeError 'TrainingMonitor' object has no attribute 'model'"))
+def test_rerun_completes_a_run_killed_during_its_final_evaluation(
+        cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
+    runs_root = tmp_path / "runs"
+    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
+        tiny_run.runs_root))
+    for name in ("summary.json", "final_model.zip"):
+        (run_dir / name).unlink()
+    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
+            for a in tiny_run.args]
+    proc = cli("run", *args)
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["episodes"] == 32
+    assert (run_dir / "final_model.zip").exists()
+
+
+THREADS_SCRIPT = """\
+import runpy
+import sys
+import torch
+print("default_threads", torch.get_num_threads())
+sys.argv = ["wam.run", *sys.argv[1:]]
+runpy.run_module("wam.run", run_name="__main__", alter_sys=True)
+print("torch_threads", torch.get_num_threads())
+"""
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bug: a resumed run ignores train.torch_threads: only build_model() calls "
+    "torch.set_num_threads, wam/run.py train() loads the checkpoint without it (on this "
+    "2-core machine the resumed part of a run trains about 10x slower)"))
+def test_resumed_run_uses_train_torch_threads(tiny_run: TinyRun, tmp_path: Path,
+                                              wam_env: dict[str, str], repo_root: Path) -> None:
+    runs_root = tmp_path / "runs"
+    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
+        tiny_run.runs_root))
+    (run_dir / "summary.json").unlink()
+    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
+            for a in tiny_run.args]
+    proc = subprocess.run([sys.executable, "-c", THREADS_SCRIPT, *args, "train.episodes=34",
+                           "train.torch_threads=1"], cwd=repo_root, env=wam_env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "resuming" in proc.stdout
+    if "default_threads 1\n" in proc.stdout:
+        pytest.skip("torch uses one thread by default here: nothing to tell apart")
+    assert "torch_threads 1\n" in proc.stdout
+
+
+# --- the paper's algorithm preset --------------------------------------------------------------
+
+
+def test_paper_algo_tiny_run(cli: Cli, tmp_path: Path) -> None:
+    proc = cli("run", f"runs_root={tmp_path}", "train=smoke", "algo=paper",
+               "train.final_eval_episodes=4")
+    assert proc.returncode == 0, proc.stderr
+    run_dir = tmp_path / "default" / "upright-standard-wl-sigma0.0" / "seed=0"
+    cfg = OmegaConf.load(run_dir / "config.yaml")
+    assert (cfg.algo.name, cfg.algo.n_envs, cfg.algo.n_steps, cfg.algo.batch_size,
+            cfg.algo.n_epochs, cfg.algo.vec_env) == ("paper", 1, 10, 10, 4, "dummy")
+    assert cfg.algo.learning_rate == pytest.approx(1e-4)
+    frame = pd.read_csv(run_dir / "episodes.csv")
+    assert frame["episode"].tolist() == list(range(1, 33))
+    assert (frame["timesteps"] == STEPS * frame["episode"]).all()
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["algo"] == "paper" and summary["episodes"] == 32
+    assert 0.0 <= summary["success_rate"] <= 1.0

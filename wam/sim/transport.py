@@ -1,0 +1,362 @@
+"""Transport after the hold: does the robot really hold the person, or only wrap its arms?
+
+The paper shows transport only in pictures. Here it is measured. ``TransportScene`` is the
+holding scene with a mobile robot: the torso body ``base`` (with the pedestal, which moves with
+it) gets a slide joint along x (``base_slide_x``, driven by the position actuator
+``base_drive``) and one along z (``base_slide_z``, actuator ``base_lift``). After the hold,
+``release`` switches the anchor weld off so the humanoid is a free dynamic body, and
+
+- ``retreat`` (task ``drag``) slides the robot backwards while the arms keep their joint
+  targets: a held person is dragged through the water, a merely touched one stays behind;
+- ``lift`` (task ``lift``) puts the person under normal gravity on a static seat under its
+  thighs and raises the robot's torso: a held person comes off the seat.
+
+Physical model choices (all constants below):
+
+- Water drag is linear damping on the humanoid's free joint: ``DRAG_DAMPING`` = 30 N·s/m
+  (a linearisation of quadratic drag ½·ρ·C_d·A·v² with ρ = 1000 kg/m³, C_d·A ≈ 0.2 m², at the
+  retreat's typical 0.3 m/s) and ``DRAG_ROT_DAMPING`` = 7.5 N·m·s/rad about each axis (the
+  same drag spread along a 1.75 m body: c·L²/12 ≈ 7.7). It is part of the model from the
+  start, so it also acts (≤ 6 N at the waves' 0.2 m/s) during the hold, which the soft weld
+  dominates.
+- In the water the humanoid keeps its gravity compensation: a floating person is neutrally
+  buoyant, so once released it neither sinks nor rises, and only the arms and the drag act on
+  it horizontally.
+- The base carries its own weight (gravcomp) so the actuators only feel the load.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wam.sim.baxter import BAXTER_XML, TORSO_BODY, TORSO_HEIGHT
+from wam.sim.controller import ControllerParams
+from wam.sim.humanoid import HumanoidParams, add_humanoid
+from wam.sim.motion import MotionParams
+from wam.sim.scene import Placement, Scene
+
+TASKS = ("drag", "lift")
+
+DRAG_DAMPING = 30.0
+"""Translational water drag on the released humanoid, N·s/m (linear)."""
+DRAG_ROT_DAMPING = 7.5
+"""Rotational water drag, N·m·s/rad."""
+
+DRIVE_KP = 2.0e5
+"""Stiffness of ``base_drive``, N/m: the base gives ≤ 1 cm under the ≤ 1.5 kN a hold exerts."""
+DRIVE_FORCE = 2000.0
+LIFT_KP = 5.0e5
+"""Stiffness of ``base_lift``, N/m: ≤ 2 mm sag under a 95 kg person."""
+LIFT_FORCE = 3000.0
+DRIVE_MASS = 245.0
+"""Mass the drives are critically damped for, kg: robot (~75 kg with arms) plus a heavy load."""
+
+SEAT_HALF = (0.18, 0.30, 0.05)
+"""Half sizes (x, y, z) of the seat box, m: wide enough for both thighs of every preset."""
+SEAT_PARK = (0.0, 5.0, -1.0)
+"""Where the seat waits (out of the way) until a lift puts it under the humanoid."""
+
+HUMANOID_THIGHS = ("humanoid_left_thigh", "humanoid_right_thigh")
+SAMPLE_EVERY = 5
+"""Physics steps between two samples of a transport trace (0.02 s)."""
+
+
+def _critical(kp: float, mass: float) -> float:
+    """Velocity gain giving critical damping of ``mass`` on a spring ``kp``."""
+    return 2.0 * float(np.sqrt(kp * mass))
+
+
+class TransportScene(Scene):
+    """The holding scene with a mobile (x) and lifting (z) robot base, water drag and a seat.
+
+    Args:
+        task: ``drag`` (floating person, neutrally buoyant) or ``lift`` (person on a seat
+            under normal gravity once released); the other arguments are those of ``Scene``.
+        lift_gravcomp: fraction of the humanoid's weight still compensated once released for
+            a lift: 0 is normal gravity (the task); larger values probe what Baxter can carry.
+    """
+
+    def __init__(
+        self,
+        humanoid: HumanoidParams,
+        scenario: str = "upright",
+        motion: MotionParams | None = None,
+        controller: ControllerParams | None = None,
+        placement: Placement | None = None,
+        weld_solref: tuple[float, float] = (0.08, 1.0),
+        task: str = "drag",
+        lift_gravcomp: float = 0.0,
+    ) -> None:
+        if task not in TASKS:
+            raise ValueError(f"task={task!r} is not known; allowed: {', '.join(TASKS)}")
+        if not 0.0 <= lift_gravcomp <= 1.0:
+            raise ValueError(f"lift_gravcomp={lift_gravcomp!r} out of range; allowed [0, 1]")
+        self.task, self.lift_gravcomp = task, float(lift_gravcomp)
+        super().__init__(humanoid, scenario, motion, controller, placement, weld_solref)
+        m = self.model
+        self.slide_x = m.jnt_qposadr[m.joint("base_slide_x").id]
+        self.slide_z = m.jnt_qposadr[m.joint("base_slide_z").id]
+        self.drive_act = m.actuator("base_drive").id
+        self.lift_act = m.actuator("base_lift").id
+        self.weld = m.equality("anchor_weld").id
+        self.base_body = m.body(TORSO_BODY).id
+        self.seat_mocap = m.body_mocapid[m.body("seat").id]
+        self.seat_geoms = np.array([m.geom("seat").id, m.geom("floor").id])
+        self.torso_geom = m.geom("humanoid_torso").id
+        self.thigh_geoms = np.array([m.geom(g).id for g in HUMANOID_THIGHS])
+
+    @classmethod
+    def like(cls, scene: Scene, task: str = "drag", lift_gravcomp: float = 0.0) -> TransportScene:
+        """A transport scene with the body, scenario, motion, controller and placement of
+        ``scene`` (to swap into an environment built with a plain ``Scene``)."""
+        return cls(scene.humanoid, scene.scenario, scene.motion_params, scene.controller.params,
+                   scene.placement, task=task, lift_gravcomp=lift_gravcomp)
+
+    def _compile(self, humanoid: HumanoidParams,
+                 weld_solref: tuple[float, float]) -> mujoco.MjModel:
+        # Same spec as Scene._compile (which compiles at once, so it cannot be extended).
+        spec = mujoco.MjSpec.from_file(str(BAXTER_XML))
+        for key in list(spec.keys):
+            spec.delete(key)
+        anchor = spec.worldbody.add_body(name="anchor", mocap=True)
+        anchor.add_site(name="anchor_site", size=[0.02, 0, 0], rgba=[0.2, 0.8, 0.9, 0.4], group=4)
+        add_humanoid(spec, humanoid)
+        weld = spec.add_equality(name="anchor_weld", type=mujoco.mjtEq.mjEQ_WELD,
+                                 name1="anchor", name2="humanoid")
+        weld.objtype = mujoco.mjtObj.mjOBJ_BODY
+        weld.solref = list(weld_solref)
+        weld.data[:11] = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1]
+        self._add_transport(spec)
+        model = spec.compile()
+        free = model.jnt_dofadr[model.joint("humanoid_free").id]
+        model.dof_damping[free:free + 3] = DRAG_DAMPING
+        model.dof_damping[free + 3:free + 6] = DRAG_ROT_DAMPING
+        return model
+
+    @staticmethod
+    def _add_transport(spec: mujoco.MjSpec) -> None:
+        """Slide joints and drives on the base, the pedestal moved onto it, the seat."""
+        base = spec.body(TORSO_BODY)
+        base.gravcomp = 1.0
+        for name in ("pedestal", "pedestal_column"):
+            geom = spec.geom(name)
+            pos = np.array(geom.pos) - np.array([0.0, 0.0, TORSO_HEIGHT])
+            size, material = list(geom.size), geom.material
+            spec.delete(geom)
+            base.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, pos=pos.tolist(), size=size,
+                          material=material, mass=0.0)
+        for joint, axis, act, kp, force in (
+            ("base_slide_x", [1, 0, 0], "base_drive", DRIVE_KP, DRIVE_FORCE),
+            ("base_slide_z", [0, 0, 1], "base_lift", LIFT_KP, LIFT_FORCE),
+        ):
+            base.add_joint(name=joint, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis, range=[-2, 2])
+            actuator = spec.add_actuator(name=act, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            actuator.set_to_position(kp=kp, kv=_critical(kp, DRIVE_MASS))
+            actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            actuator.forcerange = [-force, force]
+        # A mobile base: rolling on the floor is not modelled, so the pedestal does not touch it.
+        spec.add_exclude(bodyname1="world", bodyname2=TORSO_BODY)
+        seat = spec.worldbody.add_body(name="seat", mocap=True, pos=list(SEAT_PARK))
+        seat.add_geom(name="seat", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(SEAT_HALF),
+                      rgba=[0.35, 0.45, 0.55, 1.0], friction=[0.8, 0.02, 0.001])
+
+    def reset(self, arm_qpos: np.ndarray, offset_xy: np.ndarray, phase: float) -> None:
+        """As ``Scene.reset``, and undo a previous transport (weightless humanoid, seat away)."""
+        self.model.body_gravcomp[self.humanoid_body] = 1.0
+        super().reset(arm_qpos, offset_xy, phase)
+
+    # --- reading --------------------------------------------------------------------------
+    def base_position(self) -> np.ndarray:
+        """World position of the robot's torso origin."""
+        return self.data.xpos[self.base_body].copy()
+
+    def torso_position(self) -> np.ndarray:
+        """World position of the centre of the humanoid's torso box."""
+        return self.data.geom_xpos[self.torso_geom].copy()
+
+    def seat_contacts(self) -> int:
+        """Number of contacts between the humanoid and its support (seat or floor)."""
+        d = self.data
+        human, seat = set(self.humanoid_geoms.tolist()), set(self.seat_geoms.tolist())
+        n = 0
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
+            if (g1 in human and g2 in seat) or (g2 in human and g1 in seat):
+                n += 1
+        return n
+
+    def thigh_bottom(self) -> np.ndarray:
+        """The point midway between the two thighs' lowest ends, its z at the lower one."""
+        d, m = self.data, self.model
+        lows = []
+        for g in self.thigh_geoms:
+            axis = d.geom_xmat[g].reshape(3, 3)[:, 2]
+            half, radius = m.geom_size[g][1], m.geom_size[g][0]
+            ends = d.geom_xpos[g] + np.outer([-half, half], axis)
+            low = ends[np.argmin(ends[:, 2])].copy()
+            low[2] -= radius
+            lows.append(low)
+        lows_arr = np.array(lows)
+        return np.array([lows_arr[:, 0].mean(), lows_arr[:, 1].mean(), lows_arr[:, 2].min()])
+
+
+@dataclass
+class TransportTrace:
+    """Time series of one transport, sampled every ``SAMPLE_EVERY`` physics steps.
+
+    ``base`` is the robot torso origin, ``torso`` the centre of the humanoid's torso box and
+    ``origin`` the humanoid's body origin (its shoulder centre), world frame, ``(n, 3)`` each;
+    ``seat`` the number of humanoid–seat/floor contacts.
+    """
+
+    t: np.ndarray
+    base: np.ndarray
+    torso: np.ndarray
+    origin: np.ndarray
+    seat: np.ndarray
+
+    @property
+    def base_x(self) -> np.ndarray:
+        """Robot base x over time."""
+        return self.base[:, 0]
+
+    @property
+    def torso_x(self) -> np.ndarray:
+        """Humanoid torso x over time."""
+        return self.torso[:, 0]
+
+    @property
+    def torso_z(self) -> np.ndarray:
+        """Humanoid torso z over time."""
+        return self.torso[:, 2]
+
+
+@dataclass(frozen=True)
+class TransportResult:
+    """Did the person come along? Displacements along the transport direction (m)."""
+
+    robot_displacement: float
+    humanoid_displacement: float
+    ratio: float
+    held: bool
+    seat_contact_lost: bool | None = None
+
+
+def release(scene: TransportScene, freeze_arms: bool = False) -> None:
+    """Switch the anchor weld off: the humanoid becomes a free dynamic body.
+
+    ``drag``: it keeps its gravity compensation (a floating person is neutrally buoyant).
+    ``lift``: a static seat is put under its thighs and it gets its weight (``lift_gravcomp``).
+    The arms keep their joint targets, which a pressing hold has not reached; with
+    ``freeze_arms`` the targets become the measured joint angles instead (hold where they are).
+    """
+    m, d = scene.model, scene.data
+    d.eq_active[scene.weld] = 0
+    if freeze_arms:
+        d.ctrl[scene.act_idx] = d.qpos[scene.qpos_idx]
+    if scene.task == "lift":
+        bottom = scene.thigh_bottom()
+        top = max(float(bottom[2]), 0.0)
+        d.mocap_pos[scene.seat_mocap] = [bottom[0], bottom[1], top - SEAT_HALF[2]]
+        m.body_gravcomp[scene.humanoid_body] = scene.lift_gravcomp
+    mujoco.mj_forward(m, d)
+
+
+def min_jerk(tau: np.ndarray | float) -> np.ndarray | float:
+    """Smooth 0 → 1 profile with zero velocity and acceleration at both ends."""
+    tau = np.clip(tau, 0.0, 1.0)
+    return tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+
+
+def _drive(scene: TransportScene, actuator: int, qpos: int, delta: float, duration: float,
+           hold: float, callback: Callable[[TransportScene], None] | None) -> TransportTrace:
+    """Move one base joint by ``delta`` along a minimum-jerk profile, then hold; arms keep
+    their ctrl. Samples the trace and calls ``callback`` at every sample."""
+    m, d = scene.model, scene.data
+    start, t0 = float(d.qpos[qpos]), d.time
+    n_steps = int(round((duration + hold) / m.opt.timestep))
+    rows: list[tuple[float, np.ndarray, np.ndarray, np.ndarray, int]] = []
+
+    def sample() -> None:
+        rows.append((d.time - t0, scene.base_position(), scene.torso_position(),
+                     scene.humanoid_pose()[0], scene.seat_contacts()))
+        if callback is not None:
+            callback(scene)
+
+    sample()
+    for step in range(1, n_steps + 1):
+        d.ctrl[actuator] = start + delta * float(min_jerk((d.time - t0) / duration))
+        scene._drive_anchor()
+        mujoco.mj_step(m, d)
+        if step % SAMPLE_EVERY == 0 or step == n_steps:
+            sample()
+    return TransportTrace(*(np.array([r[i] for r in rows]) for i in range(5)))
+
+
+def retreat(scene: TransportScene, distance: float = 1.0, duration: float = 3.0,
+            hold: float = 1.0,
+            callback: Callable[[TransportScene], None] | None = None) -> TransportTrace:
+    """Slide the robot ``distance`` m backwards (−x) in ``duration`` s, then hold ``hold`` s,
+    the arms keeping their last joint targets; returns the trace."""
+    return _drive(scene, scene.drive_act, scene.slide_x, -distance, duration, hold, callback)
+
+
+def settle(scene: TransportScene, seconds: float) -> None:
+    """Let the scene run ``seconds`` with every ctrl unchanged (e.g. a released person
+    settling on the seat)."""
+    for _ in range(int(round(seconds / scene.model.opt.timestep))):
+        scene._drive_anchor()
+        mujoco.mj_step(scene.model, scene.data)
+
+
+def lift(scene: TransportScene, height: float = 0.15, duration: float = 2.0, hold: float = 1.0,
+         settle_time: float = 0.5,
+         callback: Callable[[TransportScene], None] | None = None) -> TransportTrace:
+    """Let the released person settle on the seat for ``settle_time`` s, then raise the robot
+    torso ``height`` m in ``duration`` s and hold ``hold`` s; the arms keep their targets.
+    Returns the trace (from the settled, seated start)."""
+    settle(scene, settle_time)
+    return _drive(scene, scene.lift_act, scene.slide_z, height, duration, hold, callback)
+
+
+def between_arms(trace: TransportTrace, tolerance: float = 0.2) -> bool:
+    """True when the humanoid is still between the arms at the end: relative to the robot base
+    its origin (shoulder centre, where the arms hold it) is at most ``tolerance`` m further out
+    (+x) than at the start (not left behind; closer is fine, the robot's torso bounds it) and
+    moved at most ``tolerance`` m sideways and up or down (not slipped or squeezed out)."""
+    rel = trace.origin - trace.base
+    shift = rel[-1] - rel[0]
+    return bool(shift[0] <= tolerance and abs(shift[1]) <= tolerance
+                and abs(shift[2]) <= tolerance)
+
+
+def drag_result(trace: TransportTrace, min_ratio: float = 0.8,
+                tolerance: float = 0.2) -> TransportResult:
+    """Score a retreat: held when the torso moved back at least ``min_ratio`` as far as the
+    robot and stayed between the arms (see ``between_arms``)."""
+    robot = float(trace.base_x[0] - trace.base_x[-1])
+    human = float(trace.torso_x[0] - trace.torso_x[-1])
+    ratio = human / robot if abs(robot) > 1e-6 else float("nan")
+    held = bool(ratio >= min_ratio and between_arms(trace, tolerance))
+    return TransportResult(robot, human, ratio, held)
+
+
+def lift_result(trace: TransportTrace, min_rise: float = 0.10,
+                tolerance: float = 0.2) -> TransportResult:
+    """Score a lift: held when the torso rose ``min_rise`` m, the seat contact is lost at the
+    end and the humanoid is still between the arms."""
+    robot = float(trace.base[-1, 2] - trace.base[0, 2])
+    human = float(trace.torso_z[-1] - trace.torso_z[0])
+    ratio = human / robot if abs(robot) > 1e-6 else float("nan")
+    lost = bool(trace.seat[0] > 0 and trace.seat[-1] == 0)
+    held = bool(human >= min_rise and lost and between_arms(trace, tolerance))
+    return TransportResult(robot, human, ratio, held, lost)
+
+
+__all__ = ["TransportScene", "TransportTrace", "TransportResult", "TASKS", "release", "retreat",
+           "lift", "settle", "between_arms", "drag_result", "lift_result", "min_jerk",
+           "DRAG_DAMPING"]

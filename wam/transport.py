@@ -1,0 +1,294 @@
+"""``python -m wam.transport run_dir=... task=drag|lift``: does a trained hold carry the person?
+
+For each body, the trained policy holds a bobbing (waves) humanoid deterministically for its
+``max_steps`` steps, exactly as in ``wam.evaluate``; the final Γ_U and Γ-success (Γ > Γ_ref)
+are recorded. Then the anchor weld is released and the robot transports the person
+(``wam.sim.transport``): ``drag`` slides the robot 1 m backwards through the water, ``lift``
+raises its torso 0.15 m off a seat under normal gravity. The environment is an ordinary
+``HoldingEnv`` whose scene is swapped for a ``TransportScene`` with the same body, motion,
+controller and placement, so the hold is the one the policy was trained on.
+
+Writes ``<run_dir>/eval/transport.csv`` (rows of other tasks are kept), a plot of the
+displacements ``eval/transport_<task>.png`` and rendered frames of the first episode
+``eval/transport_<task>_frames.png``, and prints, per body, the fraction of Γ-successful holds
+that also hold physically and the point-biserial correlation of final Γ_U with holding.
+"""
+
+from __future__ import annotations
+
+import io
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import hydra
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig
+from sb3_contrib import RecurrentPPO
+
+from wam.agents.factory import env_kwargs
+from wam.envs.holding import HoldingEnv
+from wam.evaluate import load_run
+from wam.provenance import write_atomic
+from wam.sim.humanoid import PRESETS
+from wam.sim.motion import MotionParams
+from wam.sim.transport import (
+    TASKS,
+    TransportResult,
+    TransportScene,
+    TransportTrace,
+    drag_result,
+    lift,
+    lift_result,
+    release,
+    retreat,
+)
+
+COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
+           "humanoid_displacement", "ratio", "held")
+TRANSPORT_SEED = 5_000_000
+FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 1.0, 1.5, 2.0, 3.0)}
+FRAME_SIZE = (360, 480)
+
+
+class _FrameGrabber:
+    """Renders the scene from a fixed side camera at the trace samples nearest ``times``."""
+
+    def __init__(self, scene: TransportScene, times: tuple[float, ...], task: str) -> None:
+        import mujoco
+
+        self.renderer = mujoco.Renderer(scene.model, *FRAME_SIZE)
+        self.camera = mujoco.MjvCamera()
+        lookat = (scene.base_position() + scene.torso_position()) / 2
+        if task == "drag":
+            lookat[0] -= 0.5
+        lookat[2] = 1.1
+        self.camera.lookat[:] = lookat
+        self.camera.distance = 3.4 if task == "drag" else 2.5
+        self.camera.azimuth, self.camera.elevation = 90.0, -10.0
+        self.times, self.t0 = list(times), scene.data.time
+        self.frames: list[tuple[float, np.ndarray]] = []
+
+    def __call__(self, scene: TransportScene) -> None:
+        from wam.sim.render import render_frame
+
+        t = scene.data.time - self.t0
+        if self.times and t >= self.times[0] - 1e-9:
+            self.times.pop(0)
+            self.frames.append((t, render_frame(self.renderer, scene, False, self.camera)))
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
+    """One deterministic holding episode; returns its final info."""
+    obs, info = env.reset(seed=seed)
+    states, start = None, np.ones(1, dtype=bool)
+    for _ in range(env.max_steps):
+        action, states = model.predict(obs, state=states, episode_start=start,
+                                       deterministic=True)
+        obs, _, terminated, _, info = env.step(action)
+        start = np.zeros(1, dtype=bool)
+        if terminated:
+            break
+    return info
+
+
+def _transport(scene: TransportScene, task: str, callback: Any = None
+               ) -> tuple[TransportTrace, TransportResult]:
+    """Release the humanoid and run the task's transport; returns trace and score."""
+    release(scene)
+    if task == "drag":
+        trace = retreat(scene, callback=callback)
+        return trace, drag_result(trace)
+    trace = lift(scene, callback=callback)
+    return trace, lift_result(trace)
+
+
+def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, body_index: int, task: str,
+             episodes: int, lift_gravcomp: float, grab_frames: bool
+             ) -> tuple[list[dict[str, Any]], TransportTrace | None, list]:
+    """Hold and transport ``episodes`` times with one body; returns the CSV rows, the first
+    episode's trace and (when ``grab_frames``) its rendered frames."""
+    kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"))
+    env = HoldingEnv(**kwargs)
+    env.scene = TransportScene.like(env.scene, task, lift_gravcomp)
+    scene = env.scene
+    rows, first_trace, frames = [], None, []
+    for k in range(episodes):
+        info = _hold(env, model, TRANSPORT_SEED + 1000 * body_index + k)
+        row: dict[str, Any] = {"task": task, "body": body, "episode": k,
+                               "final_linking": float(info["linking"]),
+                               "gamma_success": int(bool(info["success"]))}
+        if info.get("unstable", False):
+            row.update(robot_displacement=np.nan, humanoid_displacement=np.nan, ratio=np.nan,
+                       held=0)
+            rows.append(row)
+            continue
+        grabber = None
+        if grab_frames and k == 0:
+            try:
+                grabber = _FrameGrabber(scene, FRAME_TIMES[task], task)
+            except Exception as err:  # no OpenGL on this machine: keep the numbers
+                print(f"warning: cannot render frames: {err}", file=sys.stderr)
+        trace, result = _transport(scene, task, grabber)
+        if grabber is not None:
+            frames = grabber.frames
+            grabber.close()
+        if first_trace is None:
+            first_trace = trace
+        row.update(robot_displacement=result.robot_displacement,
+                   humanoid_displacement=result.humanoid_displacement, ratio=result.ratio,
+                   held=int(result.held))
+        rows.append(row)
+    env.close()
+    return rows, first_trace, frames
+
+
+def summarize(frame: pd.DataFrame) -> list[str]:
+    """One line per body: Γ-successful holds that also hold physically, and the
+    point-biserial correlation of final Γ_U with physical holding ("n/a" if undefined)."""
+    lines = []
+    for body, group in frame.groupby("body", sort=False):
+        good = group[group["gamma_success"] == 1]
+        frac = (f"{int(good['held'].sum())}/{len(good)} = {good['held'].mean():.0%}"
+                if len(good) else "n/a (no Γ-successful hold)")
+        held = group["held"].to_numpy(dtype=float)
+        linking = group["final_linking"].to_numpy(dtype=float)
+        corr = float("nan")
+        if 0 < held.sum() < len(held) and np.ptp(linking) > 0:
+            corr = float(np.corrcoef(linking, held)[0, 1])
+        corr_s = "n/a" if np.isnan(corr) else f"{corr:+.2f}"
+        lines.append(f"{body}: Γ-success {int(group['gamma_success'].sum())}/{len(group)}, "
+                     f"held {int(group['held'].sum())}/{len(group)}; Γ-successful holds that "
+                     f"hold physically: {frac}; corr(Γ_U, held) = {corr_s}")
+    return lines
+
+
+def _png_bytes(fig: Any) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return buf.getvalue()
+
+
+def _write_bytes(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_bytes(data)
+    tmp.replace(path)
+
+
+def plot_traces(traces: dict[str, TransportTrace], task: str, path: Path) -> None:
+    """Robot and humanoid displacement over time, first episode of each body."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    axis, sign = (0, -1.0) if task == "drag" else (2, 1.0)
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for i, (body, tr) in enumerate(traces.items()):
+        color = f"C{i}"
+        ax.plot(tr.t, sign * (tr.base[:, axis] - tr.base[0, axis]), color=color, ls="--",
+                label=f"robot ({body})")
+        ax.plot(tr.t, sign * (tr.torso[:, axis] - tr.torso[0, axis]), color=color,
+                label=f"humanoid torso ({body})")
+    ax.set_xlabel("time after release (s)")
+    ax.set_ylabel("backward displacement (m)" if task == "drag" else "rise (m)")
+    ax.set_title(f"transport: {task}, first episode per body")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _write_bytes(path, _png_bytes(fig))
+    plt.close(fig)
+
+
+def stitch_frames(frames: list[tuple[float, np.ndarray]], title: str, path: Path) -> None:
+    """The rendered frames side by side, each labelled with its time, in one PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(frames), figsize=(3.2 * len(frames), 2.8))
+    for ax, (t, image) in zip(np.atleast_1d(axes), frames, strict=True):
+        ax.imshow(image)
+        ax.set_title(f"t = {t:.1f} s", fontsize=9)
+        ax.axis("off")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    _write_bytes(path, _png_bytes(fig))
+    plt.close(fig)
+
+
+def write_csv(path: Path, frame: pd.DataFrame) -> None:
+    """Atomically write ``frame``, keeping the rows of other tasks already in the file."""
+    if path.exists():
+        old = pd.read_csv(path)
+        if list(old.columns) == list(COLUMNS):
+            frame = pd.concat([old[~old["task"].isin(frame["task"].unique())], frame],
+                              ignore_index=True)
+    write_atomic(path, frame.to_csv(index=False))
+
+
+def transport_run(run_dir: Path, tcfg: DictConfig) -> pd.DataFrame:
+    """Hold and transport with every body of ``tcfg.bodies``; write the outputs."""
+    cfg, model = load_run(run_dir)
+    out = run_dir / "eval"
+    out.mkdir(exist_ok=True)
+    task = str(tcfg.task)
+    rows: list[dict[str, Any]] = []
+    traces: dict[str, TransportTrace] = {}
+    for i, body in enumerate(tcfg.bodies):
+        body_rows, trace, frames = run_body(cfg, model, str(body), i, task, int(tcfg.episodes),
+                                            float(tcfg.lift_gravcomp),
+                                            bool(tcfg.frames) and i == 0)
+        rows += body_rows
+        if trace is not None:
+            traces[str(body)] = trace
+        if frames:
+            held = "held" if body_rows[0]["held"] else "not held"
+            stitch_frames(frames, f"{task}, {body}, episode 0 (Γ_U = "
+                          f"{body_rows[0]['final_linking']:.2f}, {held})",
+                          out / f"transport_{task}_frames.png")
+    frame = pd.DataFrame(rows, columns=list(COLUMNS))
+    write_csv(out / "transport.csv", frame)
+    if traces:
+        plot_traces(traces, task, out / f"transport_{task}.png")
+    return frame
+
+
+def _fail(message: str) -> None:
+    print(f"error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+@hydra.main(config_path="../conf", config_name="transport", version_base="1.3")
+def main(tcfg: DictConfig) -> None:
+    """Hydra entry point: check the options, then hold and transport for one run."""
+    if tcfg.task not in TASKS:
+        _fail(f"task={tcfg.task!r} is not known; allowed: {', '.join(TASKS)}")
+    bad = [b for b in tcfg.bodies if b not in PRESETS]
+    if bad:
+        _fail(f"bodies={bad[0]!r} is not a preset; allowed: {', '.join(PRESETS)}")
+    if not (isinstance(tcfg.episodes, int) and tcfg.episodes >= 1):
+        _fail(f"episodes={tcfg.episodes!r} must be an integer >= 1")
+    if not 0.0 <= float(tcfg.lift_gravcomp) <= 1.0:
+        _fail(f"lift_gravcomp={tcfg.lift_gravcomp!r} out of range; allowed [0, 1]")
+    run_dir = Path(str(tcfg.run_dir)) if tcfg.run_dir is not None else None
+    if run_dir is None or not (run_dir / "final_model.zip").exists() \
+            or not (run_dir / "config.yaml").exists():
+        _fail(f"run_dir={tcfg.run_dir!r} is not a trained run (needs config.yaml and "
+              f"final_model.zip); train first: python -m wam.run")
+    assert run_dir is not None
+    t0 = time.perf_counter()
+    frame = transport_run(run_dir, tcfg)
+    for line in summarize(frame):
+        print(line)
+    print(f"transport {tcfg.task}: {len(frame)} episodes in {time.perf_counter() - t0:.0f} s "
+          f"-> {run_dir / 'eval' / 'transport.csv'}")
+
+
+if __name__ == "__main__":
+    main()
