@@ -29,8 +29,8 @@ RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
 SUCCESS_TOLERANCE_PCT = 0.5
 LINKING_TOLERANCE = 1e-3
 
-SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "algo.n_envs=2", "algo.n_steps=10", "algo.batch_size=20",
-               "algo.n_epochs=2", "train.final_eval_episodes=4"]
+SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "algo.n_envs=2", "algo.n_steps=10",
+               "algo.batch_size=20", "algo.n_epochs=2", "train.final_eval_episodes=4"]
 SMOKE_EVAL = ["batches=1", "episodes=4", "n_envs=2"]
 
 
