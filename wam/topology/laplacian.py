@@ -62,10 +62,12 @@ def _as_edges(edges: ArrayLike, n_points: int) -> NDArray[np.int64]:
     return _unique_edges(arr[:, 0], arr[:, 1], n_points)
 
 
-def _unique_edges(a: NDArray[np.int64], b: NDArray[np.int64], n: int) -> NDArray[np.int64]:
+def _unique_edges(a: NDArray[np.integer], b: NDArray[np.integer], n: int) -> NDArray[np.int64]:
     """Unique undirected edges ``(E, 2)``, ``i < j``, lexicographically sorted, no self loops."""
+    if n > _DENSE_MAX:
+        a, b = a.astype(np.int64), b.astype(np.int64)
     keys = np.minimum(a, b)
-    keys *= n
+    keys *= n  # fits the input dtype: n² <= _DENSE_MAX² in the dense case, int64 otherwise
     keys += np.maximum(a, b)
     if n <= _DENSE_MAX:  # mark a flat n×n table: sorted and unique in one pass, no sort
         table = np.zeros(n * n, dtype=bool)
@@ -74,7 +76,9 @@ def _unique_edges(a: NDArray[np.int64], b: NDArray[np.int64], n: int) -> NDArray
         keys = np.flatnonzero(table)
     else:
         keys = np.unique(keys[a != b])
-    return np.stack(np.divmod(keys, n), axis=1).astype(np.int64, copy=False)
+    out = np.empty((keys.size, 2), dtype=np.int64)
+    np.divmod(keys, n, out=(out[:, 0], out[:, 1]))
+    return out
 
 
 def _attach(
@@ -110,11 +114,9 @@ def _triangulate(coords: NDArray[np.float64]) -> NDArray[np.int64] | None:
     if simplices.shape[0] == 0:
         return None
     m = coords.shape[0]
-    simplices = simplices.astype(np.int64)
-    pairs = _PAIRS[simplices.shape[1]]
-    edges = _unique_edges(simplices[:, pairs[0]].ravel(), simplices[:, pairs[1]].ravel(), m)
-    used = np.zeros(m, dtype=bool)
-    used[simplices.ravel()] = True
+    ends = simplices.T[_PAIRS[simplices.shape[1]]]  # (2, pairs per simplex, simplices)
+    edges = _unique_edges(ends[0].ravel(), ends[1].ravel(), m)
+    used = np.bincount(simplices.ravel(), minlength=m) > 0
     if used.all():
         return edges
     vertices = np.flatnonzero(used)
