@@ -48,8 +48,9 @@ def lint(session: nox.Session) -> None:
 
 @nox.session
 def bench(session: nox.Session) -> None:
-    """Speed figures (printed, never asserted): topology, env step, policy update."""
+    """Speed figures (printed, never asserted): topology (numpy and numba), env step, policy."""
     _install(session)
+    session.install("numba>=0.59")
     for script in sorted(os.listdir("benchmarks")):
         if script.startswith("bench_") and script.endswith(".py"):
             session.run("python", f"benchmarks/{script}", env=ENV)

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -136,10 +137,21 @@ def test_rerun_of_a_complete_run_skips_and_changes_nothing(cli: Cli, tiny_run: T
 # --- determinism -------------------------------------------------------------------------------
 
 
+@pytest.fixture(scope="module")
+def other_runs(train_run: Callable[..., TinyRun], tmp_path_factory: pytest.TempPathFactory,
+               ) -> dict[str, TinyRun]:
+    """The tiny run again in another runs_root, and a short run with seed 1 (both at once)."""
+    root = tmp_path_factory.mktemp("other_runs")
+    jobs = {"same": (root / "same",), "seed1": (root / "seed1", "seed=1", "train.episodes=4",
+                                                "train.final_eval_episodes=1")}
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        futures = {k: pool.submit(train_run, *args) for k, args in jobs.items()}
+        return {k: f.result() for k, f in futures.items()}
+
+
 def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
-                                                   train_run: Callable[..., TinyRun],
-                                                   tmp_path: Path) -> None:
-    again = train_run(tmp_path / "again")
+                                                   other_runs: dict[str, TinyRun]) -> None:
+    again = other_runs["same"]
     first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, again))
     columns = [c for c in EPISODE_FIELDS if c != "wall_time"]
     pd.testing.assert_frame_equal(first[columns], second[columns], check_exact=True)
@@ -151,14 +163,15 @@ def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
 
 
 def test_different_seed_gives_different_logs(tiny_run: TinyRun,
-                                             train_run: Callable[..., TinyRun],
-                                             tmp_path: Path) -> None:
-    other = train_run(tmp_path, "seed=1")
-    assert other.run_dir == tmp_path / "default" / "upright-standard-wl-sigma0.0" / "seed=1"
-    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, other))
-    assert first["episode"].tolist() == second["episode"].tolist()
-    assert first["reward_sum"].tolist() != second["reward_sum"].tolist()
-    assert first["final_linking"].tolist() != second["final_linking"].tolist()
+                                             other_runs: dict[str, TinyRun]) -> None:
+    other = other_runs["seed1"]
+    assert other.run_dir.name == "seed=1"
+    first = pd.read_csv(tiny_run.run_dir / "episodes.csv").head(4)
+    second = pd.read_csv(other.run_dir / "episodes.csv")
+    assert second["episode"].tolist() == first["episode"].tolist() == [1, 2, 3, 4]
+    assert second["timesteps"].tolist() == first["timesteps"].tolist()
+    assert set(first["reward_sum"]).isdisjoint(second["reward_sum"])
+    assert set(first["final_linking"]).isdisjoint(second["final_linking"])
 
 
 # --- resume ------------------------------------------------------------------------------------
@@ -289,6 +302,7 @@ print("torch_threads", torch.get_num_threads())
 """
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
     "bug: a resumed run ignores train.torch_threads: only build_model() calls "
     "torch.set_num_threads, wam/run.py train() loads the checkpoint without it (on this "

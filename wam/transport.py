@@ -19,18 +19,16 @@ from __future__ import annotations
 import io
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import hydra
 import numpy as np
 import pandas as pd
 from omegaconf import DictConfig
-from sb3_contrib import RecurrentPPO
 
-from wam.agents.factory import env_kwargs
 from wam.envs.holding import HoldingEnv
-from wam.evaluate import load_run
 from wam.provenance import write_atomic
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
@@ -45,6 +43,9 @@ from wam.sim.transport import (
     release,
     retreat,
 )
+
+if TYPE_CHECKING:
+    from sb3_contrib import RecurrentPPO
 
 COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
            "humanoid_displacement", "ratio", "held")
@@ -97,7 +98,8 @@ def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
     return info
 
 
-def _transport(scene: TransportScene, task: str, callback: Any = None
+def _transport(scene: TransportScene, task: str,
+               callback: Callable[[TransportScene], None] | None = None
                ) -> tuple[TransportTrace, TransportResult]:
     """Release the humanoid and run the task's transport; returns trace and score."""
     release(scene)
@@ -108,18 +110,21 @@ def _transport(scene: TransportScene, task: str, callback: Any = None
     return trace, lift_result(trace)
 
 
-def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, body_index: int, task: str,
-             episodes: int, lift_gravcomp: float, grab_frames: bool
+def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episodes: int,
+             lift_gravcomp: float, grab_frames: bool
              ) -> tuple[list[dict[str, Any]], TransportTrace | None, list]:
     """Hold and transport ``episodes`` times with one body; returns the CSV rows, the first
-    episode's trace and (when ``grab_frames``) its rendered frames."""
+    episode's trace and (when ``grab_frames``) its rendered frames. Episode ``k`` of a body
+    has a fixed seed (by preset, not by position in the list), as in ``wam.evaluate``."""
+    from wam.agents.factory import env_kwargs
+
     kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"))
     env = HoldingEnv(**kwargs)
     env.scene = TransportScene.like(env.scene, task, lift_gravcomp)
     scene = env.scene
     rows, first_trace, frames = [], None, []
     for k in range(episodes):
-        info = _hold(env, model, TRANSPORT_SEED + 1000 * body_index + k)
+        info = _hold(env, model, TRANSPORT_SEED + 1000 * list(PRESETS).index(body) + k)
         row: dict[str, Any] = {"task": task, "body": body, "episode": k,
                                "final_linking": float(info["linking"]),
                                "gamma_success": int(bool(info["success"]))}
@@ -234,19 +239,22 @@ def write_csv(path: Path, frame: pd.DataFrame) -> None:
 
 def transport_run(run_dir: Path, tcfg: DictConfig) -> pd.DataFrame:
     """Hold and transport with every body of ``tcfg.bodies``; write the outputs."""
+    # Imported here (torch, stable-baselines3) so that bad arguments fail without the wait.
+    from wam.evaluate import load_run
+
     cfg, model = load_run(run_dir)
     out = run_dir / "eval"
     out.mkdir(exist_ok=True)
     task = str(tcfg.task)
     rows: list[dict[str, Any]] = []
     traces: dict[str, TransportTrace] = {}
-    for i, body in enumerate(tcfg.bodies):
-        body_rows, trace, frames = run_body(cfg, model, str(body), i, task, int(tcfg.episodes),
+    for i, body in enumerate(body_list(tcfg)):
+        body_rows, trace, frames = run_body(cfg, model, body, task, int(tcfg.episodes),
                                             float(tcfg.lift_gravcomp),
                                             bool(tcfg.frames) and i == 0)
         rows += body_rows
         if trace is not None:
-            traces[str(body)] = trace
+            traces[body] = trace
         if frames:
             held = "held" if body_rows[0]["held"] else "not held"
             stitch_frames(frames, f"{task}, {body}, episode 0 (Γ_U = "
@@ -259,6 +267,12 @@ def transport_run(run_dir: Path, tcfg: DictConfig) -> pd.DataFrame:
     return frame
 
 
+def body_list(tcfg: DictConfig) -> list[str]:
+    """``tcfg.bodies`` as a list of names (``bodies=slim`` is accepted for ``[slim]``)."""
+    bodies = tcfg.bodies
+    return [str(bodies)] if isinstance(bodies, str) else [str(b) for b in bodies]
+
+
 def _fail(message: str) -> None:
     print(f"error: {message}", file=sys.stderr)
     sys.exit(2)
@@ -269,7 +283,7 @@ def main(tcfg: DictConfig) -> None:
     """Hydra entry point: check the options, then hold and transport for one run."""
     if tcfg.task not in TASKS:
         _fail(f"task={tcfg.task!r} is not known; allowed: {', '.join(TASKS)}")
-    bad = [b for b in tcfg.bodies if b not in PRESETS]
+    bad = [b for b in body_list(tcfg) if b not in PRESETS]
     if bad:
         _fail(f"bodies={bad[0]!r} is not a preset; allowed: {', '.join(PRESETS)}")
     if not (isinstance(tcfg.episodes, int) and tcfg.episodes >= 1):

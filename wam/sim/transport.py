@@ -20,9 +20,16 @@ Physical model choices (all constants below):
   start, so it also acts (≤ 6 N at the waves' 0.2 m/s) during the hold, which the soft weld
   dominates.
 - In the water the humanoid keeps its gravity compensation: a floating person is neutrally
-  buoyant, so once released it neither sinks nor rises, and only the arms and the drag act on
-  it horizontally.
-- The base carries its own weight (gravcomp) so the actuators only feel the load.
+  buoyant, so once released it neither sinks nor rises by itself; only the arms and the drag
+  act on it. There is no hydrostatic restoring force either, so an upward push of the arms
+  lifts it freely.
+- The base carries its own weight (gravcomp) so the actuators only feel the load; the stiff
+  drives keep it within a few millimetres during the hold, so the hold is the training one
+  (final Γ_U within ±0.03 of the rigid-base scene for the same policy and seed). The pedestal
+  moves with the base and does not touch the floor (a mobile base; wheels are not modelled).
+
+A transport counts as held when the person came along (``drag_result``, ``lift_result``) and
+is still between the arms (``between_arms``).
 """
 
 from __future__ import annotations
@@ -290,7 +297,7 @@ def _drive(scene: TransportScene, actuator: int, qpos: int, delta: float, durati
     sample()
     for step in range(1, n_steps + 1):
         d.ctrl[actuator] = start + delta * float(min_jerk((d.time - t0) / duration))
-        scene._drive_anchor()
+        scene.controller.on_substep()
         mujoco.mj_step(m, d)
         if step % SAMPLE_EVERY == 0 or step == n_steps:
             sample()
@@ -309,7 +316,7 @@ def settle(scene: TransportScene, seconds: float) -> None:
     """Let the scene run ``seconds`` with every ctrl unchanged (e.g. a released person
     settling on the seat)."""
     for _ in range(int(round(seconds / scene.model.opt.timestep))):
-        scene._drive_anchor()
+        scene.controller.on_substep()
         mujoco.mj_step(scene.model, scene.data)
 
 
