@@ -8,6 +8,10 @@ bodies: [standard, slim, stout]
 episodes: 50
 # lift only: fraction of the person's weight still compensated after release (0 = full weight).
 lift_gravcomp: 0.0
+# true: at release the arms hold where they are (targets = measured joint angles, a
+# hold-keeping controller); false: they keep the policy's last targets, which lie inside the
+# body and push a released, weightless person up and out.
+hold_keeping: true
 # render frames of the first body's first episode into eval/transport_<task>_frames.png
 frames: true
 

@@ -49,11 +49,6 @@ def run_cli(module: str, *args: str, timeout: float = 300) -> subprocess.Complet
                           capture_output=True, text=True, timeout=timeout)
 
 
-def quoted(path: Path) -> str:
-    """A path as a quoted Hydra value (run directories contain ``=``, as in ``seed=0``)."""
-    return f"'{path}'"
-
-
 @pytest.fixture(scope="session")
 def cli() -> Cli:
     """``cli(module, *args, timeout=...)`` runs ``python -m wam.<module>`` in a subprocess."""

@@ -99,10 +99,12 @@ def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
 
 
 def _transport(scene: TransportScene, task: str,
-               callback: Callable[[TransportScene], None] | None = None
-               ) -> tuple[TransportTrace, TransportResult]:
-    """Release the humanoid and run the task's transport; returns trace and score."""
-    release(scene)
+               callback: Callable[[TransportScene], None] | None = None,
+               hold_keeping: bool = True) -> tuple[TransportTrace, TransportResult]:
+    """Release the humanoid and run the task's transport; returns trace and score.
+    ``hold_keeping`` holds the arms where they are at release (targets = measured angles)
+    instead of keeping the policy's last targets, which usually lie inside the body."""
+    release(scene, freeze_arms=hold_keeping)
     if task == "drag":
         trace = retreat(scene, callback=callback)
         return trace, drag_result(trace)
@@ -111,7 +113,7 @@ def _transport(scene: TransportScene, task: str,
 
 
 def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episodes: int,
-             lift_gravcomp: float, grab_frames: bool
+             lift_gravcomp: float, grab_frames: bool, hold_keeping: bool = True
              ) -> tuple[list[dict[str, Any]], TransportTrace | None, list]:
     """Hold and transport ``episodes`` times with one body; returns the CSV rows, the first
     episode's trace and (when ``grab_frames``) its rendered frames. Episode ``k`` of a body
@@ -139,7 +141,7 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episode
                 grabber = _FrameGrabber(scene, FRAME_TIMES[task], task)
             except Exception as err:  # no OpenGL on this machine: keep the numbers
                 print(f"warning: cannot render frames: {err}", file=sys.stderr)
-        trace, result = _transport(scene, task, grabber)
+        trace, result = _transport(scene, task, grabber, hold_keeping)
         if grabber is not None:
             frames = grabber.frames
             grabber.close()
@@ -251,7 +253,8 @@ def transport_run(run_dir: Path, tcfg: DictConfig) -> pd.DataFrame:
     for i, body in enumerate(body_list(tcfg)):
         body_rows, trace, frames = run_body(cfg, model, body, task, int(tcfg.episodes),
                                             float(tcfg.lift_gravcomp),
-                                            bool(tcfg.frames) and i == 0)
+                                            bool(tcfg.frames) and i == 0,
+                                            bool(tcfg.hold_keeping))
         rows += body_rows
         if trace is not None:
             traces[body] = trace

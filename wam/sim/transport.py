@@ -40,9 +40,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from wam.sim.baxter import BAXTER_XML, TORSO_BODY, TORSO_HEIGHT
+from wam.sim.baxter import TORSO_BODY, TORSO_HEIGHT
 from wam.sim.controller import ControllerParams
-from wam.sim.humanoid import HumanoidParams, add_humanoid
+from wam.sim.humanoid import HumanoidParams
 from wam.sim.motion import MotionParams
 from wam.sim.scene import Placement, Scene
 
@@ -125,18 +125,7 @@ class TransportScene(Scene):
 
     def _compile(self, humanoid: HumanoidParams,
                  weld_solref: tuple[float, float]) -> mujoco.MjModel:
-        # Same spec as Scene._compile (which compiles at once, so it cannot be extended).
-        spec = mujoco.MjSpec.from_file(str(BAXTER_XML))
-        for key in list(spec.keys):
-            spec.delete(key)
-        anchor = spec.worldbody.add_body(name="anchor", mocap=True)
-        anchor.add_site(name="anchor_site", size=[0.02, 0, 0], rgba=[0.2, 0.8, 0.9, 0.4], group=4)
-        add_humanoid(spec, humanoid)
-        weld = spec.add_equality(name="anchor_weld", type=mujoco.mjtEq.mjEQ_WELD,
-                                 name1="anchor", name2="humanoid")
-        weld.objtype = mujoco.mjtObj.mjOBJ_BODY
-        weld.solref = list(weld_solref)
-        weld.data[:11] = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1]
+        spec = self.build_spec(humanoid, weld_solref)
         self._add_transport(spec)
         model = spec.compile()
         free = model.jnt_dofadr[model.joint("humanoid_free").id]
