@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import re
@@ -32,6 +33,8 @@ from wam.report import (
     smooth,
     success_table,
     t_interval,
+    transport_frames,
+    transport_table,
     write_report,
 )
 from wam.report.__main__ import main
@@ -53,6 +56,13 @@ SUCCESSES = {
 NOISE_SIGMAS = (0.0, 0.1)
 NOISE_EPISODES = 4
 HOLDS = {"standard": 1.93, "slim": 2.12, "stout": 1.61, "floating": 2.05}
+# eval/transport.csv of wl seed 0: (task, body) -> (final_linking, gamma_success, held) per episode.
+TRANSPORT = {
+    ("drag", "standard"): ([2.0, 1.9, 1.8, 1.7, 1.0], [1, 1, 1, 1, 0], [1, 1, 1, 0, 0]),
+    ("drag", "slim"): ([1.6, 1.7, 1.8, 1.9], [1, 1, 1, 1], [1, 1, 1, 1]),
+    ("drag", "stout"): ([0.9, 1.1], [0, 0], [0, 0]),  # second episode unstable (NaN)
+    ("lift", "standard"): ([1.6, 2.0, 1.2, 1.4], [1, 1, 0, 0], [0, 1, 0, 1]),
+}
 
 
 def reward(obs: str, seed: int, episode: np.ndarray) -> np.ndarray:
@@ -168,6 +178,34 @@ def _write_eval(ev: Path) -> None:
     )
 
 
+def _write_transport(ev: Path) -> None:
+    rows = []
+    for (task, body), (links, gammas, helds) in TRANSPORT.items():
+        for k, (link, gamma, held) in enumerate(zip(links, gammas, helds, strict=True)):
+            unstable = body == "stout" and k == 1
+            robot = math.nan if unstable else 1.0
+            human = math.nan if unstable else (0.9 if held else 0.3)
+            rows.append((task, body, k, link, gamma, robot, human, human / robot, held))
+    pd.DataFrame(
+        rows,
+        columns=[
+            "task",
+            "body",
+            "episode",
+            "final_linking",
+            "gamma_success",
+            "robot_displacement",
+            "humanoid_displacement",
+            "ratio",
+            "held",
+        ],
+    ).to_csv(ev / "transport.csv", index=False)
+    img = np.zeros((40, 120, 3))
+    img[..., 1] = np.linspace(0, 1, 120)[None, :]
+    mpimg.imsave(ev / "transport_drag_frames.png", img)  # lift: rendering "failed"
+    mpimg.imsave(ev / "transport_drag.png", img[::-1])  # displacement plot: not copied
+
+
 def build_runs(root: Path) -> Path:
     """Synthetic runs root: 3 obs × 2 complete seeds, 1 incomplete run, eval/ for wl seed 0."""
     exp = root / "ablation"
@@ -176,6 +214,7 @@ def build_runs(root: Path) -> Path:
             _write_run(exp / f"upright-standard-{obs}-sigma0.0" / f"seed={seed}", obs, seed)
     _write_run(exp / "upright-standard-wl-sigma0.0" / "seed=2", "wl", 2, complete=False)
     _write_eval(exp / "upright-standard-wl-sigma0.0" / "seed=0" / "eval")
+    _write_transport(exp / "upright-standard-wl-sigma0.0" / "seed=0" / "eval")
     return root
 
 
@@ -228,6 +267,20 @@ def test_collect_finds_runs_and_flags_incomplete(collection) -> None:
     row = runs[(runs["obs"] == "wl") & (runs["seed"] == 0)].iloc[0]
     assert row["has_eval"] and row["eval_command"] == "python -m wam.evaluate run=x"
     assert row["wall_time_s"] == 150.0
+
+
+def test_collect_transport(collection, runs_root: Path) -> None:
+    tr = collection.transport
+    assert len(tr) == sum(len(v[0]) for v in TRANSPORT.values())  # 15 episodes
+    assert set(tr["path"]) == {"ablation/upright-standard-wl-sigma0.0/seed=0"}
+    assert (tr["train_body"] == "standard").all() and (tr["obs"] == "wl").all()
+    assert set(tr["body"]) == {"standard", "slim", "stout"}  # the transported body
+    assert set(tr["task"]) == {"drag", "lift"}
+    assert tr["robot_displacement"].isna().sum() == 1
+    empty = collect(runs_root, experiment="other").transport
+    assert empty.empty and {"task", "body", "held", "train_body", "path"} <= set(empty.columns)
+    frames = transport_frames(collection)
+    assert set(frames) == {"drag"} and frames["drag"].name == "transport_drag_frames.png"
 
 
 def test_collect_experiment_filter(runs_root: Path) -> None:
@@ -299,6 +352,62 @@ def test_results_dict_schema_and_numbers(collection, paper) -> None:
     assert res["runs"]["found"] == 6
     assert _pairs(res["runs"]["missing"]) == {("wl", 2), ("w", 2), ("pos", 2)}
     json.dumps(res, allow_nan=False)
+
+
+# Hand-computed Pearson correlations of final Γ_U with held (sums of centred products):
+# drag/standard: x̄ = 1.68, ȳ = 0.6, Σdxdy = 0.66, Σdx² = 0.628, Σdy² = 1.2;
+# lift/standard: x̄ = 1.55, ȳ = 0.5, Σdxdy = 0.30, Σdx² = 0.35, Σdy² = 1.0.
+CORR_DRAG_STANDARD = 0.66 / math.sqrt(0.628 * 1.2)  # 0.7603
+CORR_LIFT_STANDARD = 0.30 / math.sqrt(0.35 * 1.0)  # 0.5071
+
+
+def test_transport_table_hand_computed(collection) -> None:
+    table = transport_table(collection.transport)
+    assert list(zip(table["task"], table["body"], strict=True)) == [
+        ("drag", "standard"),
+        ("drag", "slim"),
+        ("drag", "stout"),
+        ("lift", "standard"),
+    ]
+    t = table.set_index(["task", "body"])
+    assert list(t["n"]) == [5, 4, 2, 4]
+    assert (t["n_runs"] == 1).all()
+    np.testing.assert_allclose(t["gamma_success_pct"], [80.0, 100.0, 0.0, 50.0])
+    np.testing.assert_allclose(t["held_pct"], [60.0, 100.0, 0.0, 50.0])
+    assert t.loc[("drag", "standard"), "held_given_gamma_pct"] == pytest.approx(75.0)  # 3 of 4
+    assert t.loc[("drag", "slim"), "held_given_gamma_pct"] == pytest.approx(100.0)
+    assert math.isnan(t.loc[("drag", "stout"), "held_given_gamma_pct"])  # no Γ-success
+    assert t.loc[("lift", "standard"), "held_given_gamma_pct"] == pytest.approx(50.0)
+    assert t.loc[("drag", "standard"), "corr_linking_held"] == pytest.approx(CORR_DRAG_STANDARD)
+    assert t.loc[("lift", "standard"), "corr_linking_held"] == pytest.approx(CORR_LIFT_STANDARD)
+    assert math.isnan(t.loc[("drag", "slim"), "corr_linking_held"])  # held constant (all 1)
+    assert math.isnan(t.loc[("drag", "stout"), "corr_linking_held"])  # held constant (all 0)
+    assert transport_table(collection.transport.iloc[0:0]).empty
+
+
+def test_results_dict_transport(collection, paper) -> None:
+    res = results_dict(collection, paper, OBS, [0, 1])
+    tr = res["transport"]
+    assert set(tr) == {"drag", "lift"}
+    assert set(tr["drag"]) == {"standard", "slim", "stout"} and set(tr["lift"]) == {"standard"}
+    keys = {"n", "gamma_success_pct", "held_pct", "held_given_gamma_pct", "corr_linking_held"}
+    assert all(set(v) == keys for bodies in tr.values() for v in bodies.values())
+    assert tr["drag"]["standard"]["n"] == 5
+    assert tr["drag"]["standard"]["gamma_success_pct"] == pytest.approx(80.0)
+    assert tr["drag"]["standard"]["held_pct"] == pytest.approx(60.0)
+    assert tr["drag"]["standard"]["held_given_gamma_pct"] == pytest.approx(75.0)
+    assert tr["drag"]["standard"]["corr_linking_held"] == pytest.approx(CORR_DRAG_STANDARD)
+    assert tr["drag"]["slim"]["corr_linking_held"] is None
+    assert tr["drag"]["stout"]["held_given_gamma_pct"] is None
+    assert tr["drag"]["stout"]["corr_linking_held"] is None
+    assert tr["lift"]["standard"]["corr_linking_held"] == pytest.approx(CORR_LIFT_STANDARD)
+    json.dumps(res, allow_nan=False)
+    only_drag = dataclasses.replace(
+        collection, transport=collection.transport[collection.transport["task"] == "drag"]
+    )
+    assert set(results_dict(only_drag, paper, OBS, [0, 1])["transport"]) == {"drag"}
+    none = dataclasses.replace(collection, transport=collection.transport.iloc[0:0])
+    assert results_dict(none, paper, OBS, [0, 1])["transport"] == {}
 
 
 def test_smoothing_is_centred_10_point_rolling_mean() -> None:
@@ -407,6 +516,9 @@ def test_write_report(collection, paper, tmp_path: Path) -> None:
         "fig7_holds.png",
         "table_success.md",
         "table_success.csv",
+        "table_transport.md",
+        "table_transport.csv",
+        "transport_drag_frames.png",
         "results.json",
         "README.md",
     }
@@ -429,6 +541,53 @@ def test_write_report(collection, paper, tmp_path: Path) -> None:
     for png in (n for n in expected if n.endswith(".png")):
         assert f"]({png})" in readme
         assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+    # Transport (beyond the paper).
+    src = collection.root / "ablation/upright-standard-wl-sigma0.0/seed=0/eval"
+    assert (out / "transport_drag_frames.png").read_bytes() == (
+        src / "transport_drag_frames.png"
+    ).read_bytes()
+    assert res["transport"]["drag"]["standard"]["held_given_gamma_pct"] == pytest.approx(75.0)
+    assert res["transport"]["lift"]["standard"]["gamma_success_pct"] == pytest.approx(50.0)
+    assert res["transport"]["drag"]["slim"]["corr_linking_held"] is None
+    tcsv = pd.read_csv(out / "table_transport.csv")
+    assert list(tcsv["body"]) == ["standard", "slim", "stout", "standard"]
+    assert list(tcsv["held_pct"]) == pytest.approx([60.0, 100.0, 0.0, 50.0])
+    assert "## Transport after holding (beyond the paper)" in readme
+    section = readme.split("## Transport after holding (beyond the paper)")[1].split("\n## ")[0]
+    assert "only qualitatively" in section and "better way to show the hold" in section
+    assert "| drag | standard | 5 | 80.0 | 60.0 | 75.0 | +0.76 |" in section
+    assert "| drag | slim | 4 | 100.0 | 100.0 | 100.0 | n/a |" in section
+    assert "| drag | stout | 2 | 0.0 | 0.0 | n/a | n/a |" in section
+    assert "| lift | standard | 4 | 50.0 | 50.0 | 50.0 | +0.51 |" in section
+    drag = next(line for line in section.splitlines() if line.startswith("- drag:"))
+    assert drag.startswith(
+        "- drag: 75 % of the Γ-successful holds also held physically (standard; Γ-success 80 % "
+        "vs physical hold 60 % of 5 episodes, corr(Γ_U, held) = +0.76), 100 % (slim;"
+    )
+    assert "no hold was Γ-successful (stout;" in drag
+    lift = next(line for line in section.splitlines() if line.startswith("- lift:"))
+    assert lift.startswith("- lift: 50 % of the Γ-successful holds also held physically")
+    assert "ablation/upright-standard-wl-sigma0.0/seed=0" in section
+    assert "No transport data" not in readme
+
+
+def test_write_report_without_transport(collection, tmp_path: Path) -> None:
+    out = tmp_path / "report"
+    out.mkdir()
+    for stale in ("table_transport.md", "table_transport.csv", "transport_drag_frames.png"):
+        (out / stale).write_bytes(b"old")  # from an earlier report with transport data
+    none = dataclasses.replace(collection, transport=collection.transport.iloc[0:0])
+    names = {p.name for p in write_report(none, out, {}, expected_obs=OBS, expected_seeds=[0, 1])}
+    assert not any("transport" in n for n in names)
+    assert not any("transport" in p.name for p in out.iterdir())  # stale copies removed
+    assert json.loads((out / "results.json").read_text())["transport"] == {}
+    readme = (out / "README.md").read_text()
+    section = readme.split("## Transport after holding (beyond the paper)")[1].split("\n## ")[0]
+    body = [line for line in section.splitlines() if line.strip()]
+    assert len(body) == 1
+    assert body[0].startswith("No transport data")
+    assert "`python -m wam.transport run_dir=... task=drag`" in body[0]
 
 
 def test_cli_empty_runs_dir_exits_2_and_writes_nothing(tmp_path: Path, capsys) -> None:

@@ -12,6 +12,7 @@ from .collect import (
     load_matrices,
     missing_runs,
     primary_eval_dir,
+    transport_frames,
 )
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
 from .paper import load_paper_reference
@@ -24,6 +25,8 @@ from .tables import (
     smooth,
     success_table,
     t_interval,
+    transport_results,
+    transport_table,
 )
 from .write import write_report
 
@@ -49,5 +52,8 @@ __all__ = [
     "smooth",
     "success_table",
     "t_interval",
+    "transport_frames",
+    "transport_results",
+    "transport_table",
     "write_report",
 ]

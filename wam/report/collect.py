@@ -57,6 +57,18 @@ EPISODE_COLUMNS = [
 ONLINE_COLUMNS = ["episode", "linking", "success_rate", "n"]
 SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
+TRANSPORT_COLUMNS = [
+    "task",
+    "body",
+    "episode",
+    "final_linking",
+    "gamma_success",
+    "robot_displacement",
+    "humanoid_displacement",
+    "ratio",
+    "held",
+]
+TRANSPORT_FRAMES = re.compile(r"^transport_(?P<task>[^_/]+)_frames\.png$")
 
 
 @dataclass
@@ -67,6 +79,9 @@ class Collection:
     ``success`` and ``noise`` hold the CSV rows of complete runs with the run columns
     (path, experiment, scenario, body, obs, sigma, seed) prepended; in ``noise`` the column
     ``sigma`` is the evaluation noise level and the run's training noise is ``train_sigma``.
+    ``transport`` holds the rows of ``eval/transport.csv`` (``python -m wam.transport``); there
+    the column ``body`` is the body held and transported, and the run's training body is
+    ``train_body``.
     """
 
     root: Path
@@ -75,6 +90,7 @@ class Collection:
     online_eval: pd.DataFrame
     success: pd.DataFrame
     noise: pd.DataFrame
+    transport: pd.DataFrame = field(default_factory=lambda: _empty_transport())
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -204,6 +220,7 @@ def _read_run(
         for name, fname, cols in [
             ("success", "success.csv", SUCCESS_COLUMNS),
             ("noise", "noise.csv", NOISE_COLUMNS),
+            ("transport", "transport.csv", TRANSPORT_COLUMNS),
         ]:
             if (eval_dir / fname).exists():
                 try:
@@ -240,6 +257,22 @@ def _with_run_columns(
     return pd.concat(frames, ignore_index=True)
 
 
+def _empty_transport() -> pd.DataFrame:
+    return _transport_frame([])
+
+
+def _transport_frame(parts: list[tuple[dict, pd.DataFrame]]) -> pd.DataFrame:
+    """Run-annotated transport rows; the evaluated ``body`` is kept, the run's is ``train_body``."""
+    parts = [(row, frame.rename(columns={"body": "eval_body"})) for row, frame in parts]
+    cols = ["eval_body" if c == "body" else c for c in TRANSPORT_COLUMNS]
+    frame = _with_run_columns(parts, cols)
+    frame = frame.rename(columns={"body": "train_body", "eval_body": "body"})
+    if parts:
+        frame["task"] = frame["task"].astype(str)
+        frame["body"] = frame["body"].astype(str)
+    return frame
+
+
 def find_run_dirs(runs_root: Path) -> list[Path]:
     """All ``seed=<n>`` run directories under ``runs_root/<experiment>/<name>/``."""
     return sorted(p for p in runs_root.glob("*/*/seed=*") if p.is_dir())
@@ -255,6 +288,7 @@ def collect(runs_root: str | Path, experiment: str | None = None) -> Collection:
         "online_eval": [],
         "success": [],
         "noise": [],
+        "transport": [],
     }
     for run_dir in find_run_dirs(root):
         if experiment is not None and run_dir.relative_to(root).parts[0] != experiment:
@@ -276,6 +310,7 @@ def collect(runs_root: str | Path, experiment: str | None = None) -> Collection:
         online_eval=_with_run_columns(parts["online_eval"], ONLINE_COLUMNS),
         success=_with_run_columns(parts["success"], SUCCESS_COLUMNS),
         noise=noise,
+        transport=_transport_frame(parts["transport"]),
         warnings=warnings,
     )
 
@@ -356,6 +391,31 @@ def load_matrices(eval_dir: Path) -> dict[str, np.ndarray] | None:
         return None
     with np.load(path) as data:
         return {k: np.asarray(data[k]) for k in data.files}
+
+
+def transport_frames(collection: Collection) -> dict[str, Path]:
+    """Rendered transport frames to show per task: {task: eval/transport_<task>_frames.png}.
+
+    Only runs with transport rows for that task count; among them the run preferred by
+    :func:`primary_eval_dir` (W+L, upright, standard, σ = 0, lowest seed) wins, then path order.
+    """
+    transport = collection.transport
+    if transport.empty:
+        return {}
+    primary = primary_eval_dir(collection)
+    out: dict[str, Path] = {}
+    for task in dict.fromkeys(transport["task"]):
+        paths = sorted(set(transport.loc[transport["task"] == task, "path"]))
+        dirs = [collection.root / p / "eval" for p in paths]
+        if primary is not None and primary in dirs:
+            dirs.remove(primary)
+            dirs.insert(0, primary)
+        for eval_dir in dirs:
+            png = eval_dir / f"transport_{task}_frames.png"
+            if TRANSPORT_FRAMES.match(png.name) and png.is_file():
+                out[str(task)] = png
+                break
+    return out
 
 
 def load_holds(eval_dir: Path) -> dict[str, dict] | None:

@@ -11,6 +11,10 @@ files. Conventions (chosen to match the paper where it says how it computed thin
 * Success (Table II): success rate per batch in percent, mean ± population standard deviation
   (ddof = 0) over batches. The paper's numbers (e.g. 99.00 ± 1.10 from five batches of 100) are
   only reproducible with ddof = 0, so the same estimator is used here.
+* Transport (beyond the paper, ``python -m wam.transport``): per task and evaluated body, over all
+  episodes of all runs with ``eval/transport.csv``: Γ-success and physical-hold rates in %, the
+  share of Γ-successful holds that also hold physically, and the Pearson (point-biserial)
+  correlation of final Γ_U with holding (null when either variable is constant).
 * Conditions, noise levels and observation types without data are reported as null, never filled.
 """
 
@@ -34,6 +38,17 @@ OBS_ORDER = ("wl", "w", "pos")
 OBS_LABELS = {"wl": "W+L", "w": "W", "pos": "P"}
 PAPER_SIGMAS = ("0.0", "0.1", "0.2", "0.3")
 SUCCESS_THRESHOLD = 1.5
+TRANSPORT_TASKS = ("drag", "lift")
+TRANSPORT_TABLE_COLUMNS = [
+    "task",
+    "body",
+    "n",
+    "n_runs",
+    "gamma_success_pct",
+    "held_pct",
+    "held_given_gamma_pct",
+    "corr_linking_held",
+]
 
 
 def smooth(values: Sequence[float] | np.ndarray, window: int = SMOOTH_WINDOW) -> np.ndarray:
@@ -187,6 +202,70 @@ def success_table(success: pd.DataFrame, paper: PaperReference | None = None) ->
     return pd.DataFrame(rows, columns=cols)
 
 
+def _ordered(values: Iterable[str], known: Sequence[str]) -> list[str]:
+    present = list(dict.fromkeys(values))
+    return [v for v in known if v in present] + sorted(v for v in present if v not in known)
+
+
+def _corr(x: np.ndarray, y: np.ndarray) -> float:
+    """Pearson correlation of finite pairs; NaN when fewer than two or either is constant."""
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    if x.size < 2 or np.ptp(x) == 0 or np.ptp(y) == 0:
+        return math.nan
+    return float(np.corrcoef(x, y)[0, 1])
+
+
+def transport_table(transport: pd.DataFrame) -> pd.DataFrame:
+    """Γ-success vs physical hold after transport, per task and evaluated body.
+
+    Columns: task, body, n (episodes), n_runs, gamma_success_pct, held_pct (both over all
+    episodes), held_given_gamma_pct (share of the Γ-successful episodes that also held; NaN
+    without any), corr_linking_held (``np.corrcoef`` of final Γ_U with held; NaN when either is
+    constant). Tasks in the order drag, lift, others; bodies standard, slim, stout, others.
+    """
+    if transport.empty:
+        return pd.DataFrame(columns=TRANSPORT_TABLE_COLUMNS)
+    rows = []
+    for task in _ordered(transport["task"].astype(str), TRANSPORT_TASKS):
+        by_task = transport[transport["task"].astype(str) == task]
+        for body in _ordered(by_task["body"].astype(str), CONDITIONS):
+            group = by_task[by_task["body"].astype(str) == body]
+            gamma = group["gamma_success"].to_numpy(dtype=float)
+            held = group["held"].to_numpy(dtype=float)
+            good = gamma == 1
+            rows.append(
+                {
+                    "task": task,
+                    "body": body,
+                    "n": int(len(group)),
+                    "n_runs": int(group["path"].nunique()) if "path" in group else 1,
+                    "gamma_success_pct": 100.0 * float(gamma.mean()),
+                    "held_pct": 100.0 * float(held.mean()),
+                    "held_given_gamma_pct": 100.0 * float(held[good].mean())
+                    if good.any()
+                    else math.nan,
+                    "corr_linking_held": _corr(group["final_linking"].to_numpy(dtype=float), held),
+                }
+            )
+    return pd.DataFrame(rows, columns=TRANSPORT_TABLE_COLUMNS)
+
+
+def transport_results(transport: pd.DataFrame) -> dict[str, Any]:
+    """``results.json["transport"]``: {task: {body: {n, gamma_success_pct, held_pct,
+    held_given_gamma_pct, corr_linking_held}}}; only tasks with data, ``{}`` when none."""
+    out: dict[str, Any] = {}
+    for r in transport_table(transport).itertuples():
+        out.setdefault(r.task, {})[r.body] = {
+            "n": int(r.n),
+            "gamma_success_pct": _num(r.gamma_success_pct),
+            "held_pct": _num(r.held_pct),
+            "held_given_gamma_pct": _num(r.held_given_gamma_pct),
+            "corr_linking_held": _num(r.corr_linking_held),
+        }
+    return out
+
+
 def _num(x: Any) -> float | None:
     """JSON-safe float: NaN/inf/None become None."""
     if x is None:
@@ -235,7 +314,9 @@ def results_dict(
     Keys: ``success`` {condition: {mean, std, n_batches, n_episodes, paper_mean, paper_std} or
     null}, ``noise`` {σ: [mean Γ_U per step] or null}, ``noise_ci95`` {σ: {lower, upper, n}},
     ``online_eval`` {obs: {episodes, linking, lower, upper, n_seeds} or null}, ``training``
-    {obs: {...} or null}, ``runs`` {expected, found, missing, incomplete}, ``null_means``.
+    {obs: {...} or null}, ``transport`` {task: {body: {n, gamma_success_pct, held_pct,
+    held_given_gamma_pct, corr_linking_held}}} (tasks without data omitted, ``{}`` when none),
+    ``runs`` {expected, found, missing, incomplete}, ``null_means``.
     The paper's five conditions, four σ and three obs are always present as keys (null = no data);
     extra ones with data are added.
     """
@@ -307,6 +388,7 @@ def results_dict(
         "noise_ci95": noise_ci,
         "online_eval": online,
         "training": training,
+        "transport": transport_results(collection.transport),
         "runs": {
             "expected": n_expected,
             "found": n_expected - len(missing),

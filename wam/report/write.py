@@ -25,6 +25,7 @@ from .collect import (
     load_holds,
     load_matrices,
     primary_eval_dir,
+    transport_frames,
 )
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
 from .paper import PaperReference, load_paper_reference
@@ -36,6 +37,7 @@ from .tables import (
     results_dict,
     select_runs,
     success_table,
+    transport_table,
 )
 
 DPI = 200
@@ -46,7 +48,13 @@ FIGURE_FILES = (
     "fig4_heatmaps.png",
     "fig7_holds.png",
 )
-TABLE_FILES = ("table_success.md", "table_success.csv")
+TABLE_FILES = (
+    "table_success.md",
+    "table_success.csv",
+    "table_transport.md",
+    "table_transport.csv",
+)
+TRANSPORT_COMMAND = "python -m wam.transport run_dir=... task=drag"
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -113,6 +121,97 @@ def success_markdown(table: pd.DataFrame) -> str:
             f"| {paper} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def _pct(x: Any) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:.1f}"
+
+
+def _corr_txt(x: Any) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:+.2f}"
+
+
+def transport_markdown(table: pd.DataFrame) -> str:
+    """Markdown version of the transport table (rates in %)."""
+    lines = [
+        "| Task | Body | Episodes | Γ-success (%) | Physical hold (%) "
+        "| Held given Γ-success (%) | corr(Γ_U, held) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.task} | {r.body} | {r.n} | {_pct(r.gamma_success_pct)} | {_pct(r.held_pct)} "
+            f"| {_pct(r.held_given_gamma_pct)} | {_corr_txt(r.corr_linking_held)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _transport_sentences(results: Mapping) -> list[str]:
+    """One sentence per task: share of Γ-successful holds that held physically, per body."""
+    out = []
+    for task, bodies in results["transport"].items():
+        parts = []
+        for i, (body, r) in enumerate(bodies.items()):
+            given = r["held_given_gamma_pct"]
+            if given is None:
+                head = "no hold was Γ-successful"
+            elif i == 0:
+                head = f"{given:.0f} % of the Γ-successful holds also held physically"
+            else:
+                head = f"{given:.0f} %"
+            parts.append(
+                f"{head} ({body}; Γ-success {r['gamma_success_pct']:.0f} % vs physical hold "
+                f"{r['held_pct']:.0f} % of {r['n']} episodes, corr(Γ_U, held) = "
+                f"{_corr_txt(r['corr_linking_held'])})"
+            )
+        out.append(f"- {task}: {', '.join(parts)}.")
+    return out
+
+
+def _transport_section(
+    collection: Collection,
+    results: Mapping,
+    figures: Sequence[str],
+    frames: Mapping[str, Path],
+) -> list[str]:
+    lines = ["## Transport after holding (beyond the paper)", ""]
+    if not results["transport"]:
+        return [
+            *lines,
+            "No transport data (no eval/transport.csv in any complete run); run "
+            f"`{TRANSPORT_COMMAND}` (and `task=lift`) first.",
+            "",
+        ]
+    paths = sorted(set(collection.transport["path"]))
+    lines += [
+        "The paper shows transport only qualitatively (rendered frames, no numbers) and asked "
+        "for a better way to show the hold. Here every deterministic hold of the trained policy "
+        "(`python -m wam.transport`) is followed by a transport of the released person and "
+        "scored twice: Γ-success = final Γ_U > 1.5 after the holding steps; physical hold = "
+        "drag: the torso followed ≥ 80 % of the robot's 1 m retreat and stayed between the arms; "
+        "lift: the torso rose ≥ 10 cm, lost seat contact and stayed between the arms. Rates are "
+        "over all episodes; 'held given Γ-success' is the share of the Γ-successful holds that "
+        "also held physically; corr = Pearson (point-biserial) correlation of final Γ_U with "
+        "holding (n/a when either is constant). Files: `table_transport.md`, "
+        "`table_transport.csv`. Runs: " + ", ".join(f"`{p}`" for p in paths) + ".",
+        "",
+    ]
+    if "table_transport.md" in figures:
+        lines += [transport_markdown(transport_table(collection.transport)), ""]
+    lines += [*_transport_sentences(results), ""]
+    for task in results["transport"]:
+        name = f"transport_{task}_frames.png"
+        if name in figures and task in frames:
+            src = frames[task].parent
+            if src.is_relative_to(collection.root):
+                src = src.relative_to(collection.root)
+            lines += [
+                f"![transport {task}]({name})",
+                "",
+                f"Rendered frames of the first {task} episode (first body), from `{src}`.",
+                "",
+            ]
+    return lines
 
 
 def _success_sentences(results: Mapping, paper: PaperReference) -> list[str]:
@@ -250,6 +349,7 @@ def build_readme(
     eval_dir: Path | None,
     matrices: Mapping | None,
     holds: Mapping | None,
+    frames: Mapping[str, Path] | None = None,
 ) -> str:
     """README.md text: every figure/table with generated comparison sentences and provenance."""
     cond = results["condition"]
@@ -352,6 +452,8 @@ def build_readme(
     if nulls:
         lines += [f"Null in results.json (no data): {', '.join(nulls)}.", ""]
 
+    lines += _transport_section(collection, results, figures, frames or {})
+
     lines += ["## Missing or failed runs", ""]
     problems = list(runs["missing"])
     problems += [f for f in failed_runs(collection) if not any(f in m for m in runs["missing"])]
@@ -399,7 +501,10 @@ def write_report(
     sigma: float = 0.0,
     paper: PaperReference | None = None,
 ) -> list[Path]:
-    """Write figures with data, the success table, results.json and README.md to ``out_dir``.
+    """Write figures with data, the tables, results.json and README.md to ``out_dir``.
+
+    Rendered transport frames (``eval/transport_<task>_frames.png``) are copied as
+    ``transport_<task>_frames.png``.
 
     Report files from an earlier run that no longer have data are removed so the directory
     always matches README.md. Returns the written paths.
@@ -433,12 +538,19 @@ def write_report(
     if not table.empty:
         payload["table_success.csv"] = table.to_csv(index=False, float_format="%.4f").encode()
         payload["table_success.md"] = success_markdown(table).encode()
+    ttable = transport_table(collection.transport)
+    if not ttable.empty:
+        payload["table_transport.csv"] = ttable.to_csv(index=False, float_format="%.4f").encode()
+        payload["table_transport.md"] = transport_markdown(ttable).encode()
+    frames = {t: p for t, p in transport_frames(collection).items() if t in results["transport"]}
+    for task, png in frames.items():
+        payload[f"transport_{task}_frames.png"] = png.read_bytes()
     payload["results.json"] = (
         json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n"
     ).encode()
     meta["wall_time_s"] = float(meta.get("wall_time_s") or 0.0) + time.perf_counter() - start
     readme = build_readme(
-        collection, results, paper, list(payload), meta, eval_dir, matrices, holds
+        collection, results, paper, list(payload), meta, eval_dir, matrices, holds, frames
     )
     payload["README.md"] = readme.encode("utf-8")
 
@@ -449,4 +561,7 @@ def write_report(
     for stale in (*FIGURE_FILES, *TABLE_FILES):
         if stale not in payload:
             (out / stale).unlink(missing_ok=True)
+    for old in out.glob("transport_*_frames.png"):
+        if old.name not in payload:
+            old.unlink(missing_ok=True)
     return written
