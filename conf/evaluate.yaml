@@ -1,4 +1,5 @@
-# python -m wam.evaluate run_dir=runs/ablation/upright-standard-wl-sigma0.0/seed=0
+# python -m wam.evaluate "run_dir='runs/ablation/upright-standard-wl-sigma0.0/seed=0'"
+# (quote a path containing '=' for Hydra's parser)
 # run_dir may be one run or a folder of runs (every run with summary.json is evaluated).
 run_dir: null
 protocols: [success, floating, noise, pictures]

@@ -1,4 +1,4 @@
-# python -m wam.transport run_dir=runs/default/upright-standard-wl-sigma0.0/seed=0 task=drag
+# python -m wam.transport "run_dir='runs/default/upright-standard-wl-sigma0.0/seed=0'" task=drag
 # Hold a bobbing humanoid with the trained policy, release it, then transport it (see
 # wam/transport.py): drag = robot slides 1 m back through the water, lift = robot torso rises
 # 0.15 m with the person on a seat under normal gravity.

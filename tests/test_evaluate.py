@@ -195,13 +195,10 @@ def test_no_run_dir_fails_with_one_line(cli: Cli) -> None:
     check_one_line_error(cli("evaluate"), "run_dir=None")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bug: the documented form `python -m wam.evaluate run_dir=runs/.../seed=0` (README.md, "
-    "conf/evaluate.yaml, wam/evaluate.py docstring; wam/reproduce.py builds it too) is a Hydra "
-    "grammar error because the value holds '='; it works only quoted: run_dir='.../seed=0'"))
-def test_unquoted_run_dir_as_documented(cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
+def test_quoted_run_dir_as_documented(cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
+    """A path containing '=' (``seed=0``) is passed quoted, as README and conf document."""
     run_dir = copy_run(tiny_run.run_dir, tmp_path / RUN_REL)
-    proc = cli("evaluate", f"run_dir={run_dir}", "protocols=[success]", "batches=1",
+    proc = cli("evaluate", f"run_dir='{run_dir}'", "protocols=[success]", "batches=1",
                "episodes=1", "n_envs=1")
     assert proc.returncode == 0, proc.stderr
     assert (run_dir / "eval" / "success.csv").exists()

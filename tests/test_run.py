@@ -258,10 +258,6 @@ def test_rerun_after_a_signal_completes_the_run(resumed: dict[str, Any]) -> None
 def test_resumed_run_counts_only_completed_timesteps(resumed: dict[str, Any],
                                                      request: pytest.FixtureRequest) -> None:
     """After the resume, timesteps still equal 10 steps per episode of training."""
-    if resumed["signal"] != "SIGKILL":
-        request.applymarker(pytest.mark.xfail(strict=True, reason=(
-            "bug: the checkpoint written on SIGINT/SIGTERM keeps model.num_timesteps of the "
-            "aborted rollout (wam/run.py train(), monitor.checkpoint() after stopped_early)")))
     run_dir = resumed["run_dir"]
     assert resumed["stopped"]["timesteps"] == STEPS * resumed["stopped"]["episodes"]
     summary = json.loads((run_dir / "summary.json").read_text())
@@ -271,10 +267,6 @@ def test_resumed_run_counts_only_completed_timesteps(resumed: dict[str, Any],
     assert (even["timesteps"] == STEPS * even["episode"]).all()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bug: a run whose training finished but has no summary.json (killed during the final "
-    "evaluation) cannot be resumed: wam/run.py train() calls monitor.checkpoint() although "
-    "learn() never ran, AttributeError 'TrainingMonitor' object has no attribute 'model'"))
 def test_rerun_completes_a_run_killed_during_its_final_evaluation(
         cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
     runs_root = tmp_path / "runs"
@@ -303,10 +295,6 @@ print("torch_threads", torch.get_num_threads())
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "bug: a resumed run ignores train.torch_threads: only build_model() calls "
-    "torch.set_num_threads, wam/run.py train() loads the checkpoint without it (on this "
-    "2-core machine the resumed part of a run trains about 10x slower)"))
 def test_resumed_run_uses_train_torch_threads(tiny_run: TinyRun, tmp_path: Path,
                                               wam_env: dict[str, str], repo_root: Path) -> None:
     runs_root = tmp_path / "runs"

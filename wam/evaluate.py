@@ -1,4 +1,6 @@
-"""``python -m wam.evaluate run_dir=...``: the paper's evaluation protocols for a trained run.
+"""The paper's evaluation protocols for a trained run.
+
+``python -m wam.evaluate "run_dir='runs/.../seed=0'"`` (quote a path that contains ``=``).
 
 Protocols (all with the deterministic policy, 10 steps, random placement in the square):
 - ``success`` (Table II): bodies standard / slim / stout, ``batches`` × ``episodes``, waves;
@@ -21,6 +23,7 @@ from typing import Any
 import hydra
 import numpy as np
 import pandas as pd
+import torch
 from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 
@@ -138,6 +141,7 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
     """Run the selected protocols for one run; return its ``eval/`` folder."""
     t0 = time.perf_counter()
     cfg, model = load_run(run_dir)
+    torch.set_num_threads(int(cfg.train.torch_threads))
     out = run_dir / "eval"
     out.mkdir(exist_ok=True)
     protocols = list(ecfg.protocols)

@@ -76,7 +76,7 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
                               "horizontal", "-m", *extra], timings)
     eval_extra = SMOKE_EVAL if preset == "smoke" else []
     for rel in EVAL_RUNS:
-        _run("evaluate", ["-m", "wam.evaluate", f"run_dir={runs / rel}", *eval_extra], timings)
+        _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'", *eval_extra], timings)
     report_runs = runs
     if preset == "full":
         publish(runs, PUBLISHED)
@@ -95,7 +95,7 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
         for rel in EVAL_RUNS:
             if (runs / rel / "final_model.zip").exists():
                 shutil.rmtree(runs / rel / "eval")
-                _run("evaluate", ["-m", "wam.evaluate", f"run_dir={runs / rel}"], timings)
+                _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'"], timings)
         _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
              timings)
         fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())

@@ -18,6 +18,7 @@ from typing import Any
 
 import hydra
 import numpy as np
+import torch
 from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv
@@ -83,6 +84,7 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
     done = resume[1]["episodes"] if resume else 0
     wall_offset = resume[1]["wall_time"] if resume else 0.0
     seed = int(cfg.seed)
+    torch.set_num_threads(int(cfg.train.torch_threads))
     venv = make_vec_env(kwargs, cfg.algo.n_envs, seed * 100_003 + done, cfg.algo.vec_env)
     if resume:
         model = RecurrentPPO.load(resume[0], env=venv, device="cpu")
@@ -117,8 +119,10 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
               f"rerun the same command to resume: {run_dir}", file=sys.stderr)
         return None
     train_wall = monitor.wall_time() if remaining > 0 else wall_offset
-    monitor.rollout_start_episodes = cfg.train.episodes
-    monitor.checkpoint()
+    if remaining > 0:
+        monitor.rollout_start_episodes = cfg.train.episodes
+        monitor.rollout_start_timesteps = model.num_timesteps
+        monitor.checkpoint()
     tmp = run_dir / ".final_model.zip"
     model.save(tmp)
     tmp.replace(run_dir / "final_model.zip")

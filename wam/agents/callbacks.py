@@ -86,6 +86,7 @@ class TrainingMonitor(BaseCallback):
         self.recent: deque[tuple[float, bool]] = deque(maxlen=32)
         self.stopped_early = False
         self.rollout_start_episodes = start_episode
+        self.rollout_start_timesteps = 0
 
     # --- lifecycle ---------------------------------------------------------------------------
     def _on_training_start(self) -> None:
@@ -143,6 +144,7 @@ class TrainingMonitor(BaseCallback):
 
     def _on_rollout_start(self) -> None:
         self.rollout_start_episodes = self.episodes
+        self.rollout_start_timesteps = self.model.num_timesteps
         if self.eval_every > 0 and self.online_eval is not None and self.episodes >= self.next_eval:
             self._evaluate()
             while self.next_eval <= self.episodes:
@@ -160,8 +162,10 @@ class TrainingMonitor(BaseCallback):
         self.logger.record("wam/online_eval_linking", linking)
 
     def checkpoint(self) -> Path:
-        """Save the model with the episode count its weights belong to: the episodes up to the
-        start of the current rollout (no update has happened since)."""
+        """Save the model with the episode and step counts its weights belong to: those at the
+        start of the current rollout (no update has happened since; an interrupted rollout's
+        steps are dropped and redone after a resume)."""
+        self.model.num_timesteps = self.rollout_start_timesteps
         return save_checkpoint(self.model, self.run_dir / "checkpoints",
                                self.rollout_start_episodes, self.wall_time())
 

@@ -6,7 +6,6 @@ from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
-import torch
 from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
@@ -55,7 +54,6 @@ def make_vec_env(kwargs: dict[str, Any], n_envs: int, seed: int, kind: str = "su
 def build_model(cfg: DictConfig, venv: VecEnv, tensorboard_log: str | None) -> RecurrentPPO:
     """RecurrentPPO with the paper's network, configured by ``cfg.algo``."""
     a = cfg.algo
-    torch.set_num_threads(int(cfg.train.torch_threads))
     return RecurrentPPO(
         TopologyLstmPolicy,
         venv,
