@@ -1,0 +1,108 @@
+"""``python -m wam.calibrate --out reports``: the scene's calibration, before any learning.
+
+Runs the scripted reference hold (``wam.envs.scripted``), the zero action and a uniform random
+policy on each body at the centre of the placement square, still and in waves, and writes
+``calibration.json`` (final Γ_U per policy: mean, min, max; arm height above the shoulders) and
+``calibration_holds.png`` (the scripted holds on the still bodies, Γ_U in the captions).
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wam.envs.holding import HoldingEnv
+from wam.envs.scripted import ScriptedHold
+from wam.provenance import git_commit, machine, write_json
+
+BODIES = ("standard", "slim", "stout")
+POLICIES = ("scripted", "zero", "random")
+
+
+def episode(env: HoldingEnv, policy: str, seed: int, rng: np.random.Generator) -> dict:
+    """One centred episode of ``policy``; the final info."""
+    script = ScriptedHold(env.action_scale)
+    env.reset(seed=seed, options={"offset": [0.0, 0.0]})
+    info: dict[str, Any] = {}
+    for _ in range(env.max_steps):
+        if policy == "scripted":
+            action = script(env.scene.arm_qpos())
+        elif policy == "zero":
+            action = np.zeros(14)
+        else:
+            action = rng.uniform(-1.0, 1.0, 14)
+        _, _, _, _, info = env.step(action)
+    return info
+
+
+def calibrate(wave_episodes: int = 8) -> dict[str, Any]:
+    """Final Γ_U statistics of each policy × body × motion (deterministic: fixed seeds)."""
+    rng = np.random.default_rng(0)
+    out: dict[str, Any] = {}
+    for body in BODIES:
+        for motion in ("still", "waves"):
+            env = HoldingEnv(body=body, motion=motion)
+            n = wave_episodes if motion == "waves" else 1
+            for policy in POLICIES:
+                infos = [episode(env, policy, s, rng) for s in range(n)]
+                g = np.array([i["linking"] for i in infos])
+                out[f"{body}/{motion}/{policy}"] = {
+                    "linking_mean": float(g.mean()), "linking_min": float(g.min()),
+                    "linking_max": float(g.max()), "episodes": n,
+                    "arm_height_max": float(max(i["z_r"] + i["z_l"] for i in infos)),
+                }
+            env.close()
+    return out
+
+
+def holds_figure() -> bytes:
+    """PNG of the scripted hold on each still body (needs offscreen OpenGL)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(BODIES), figsize=(7.2, 2.6), dpi=200)
+    for ax, body in zip(axes, BODIES, strict=True):
+        env = HoldingEnv(body=body, motion="still", render_mode="rgb_array")
+        info = episode(env, "scripted", 0, np.random.default_rng(0))
+        ax.imshow(env.render())
+        ax.set_title(f"{body}: scripted hold, Γ_U = {info['linking']:.2f}", fontsize=7)
+        ax.axis("off")
+        env.close()
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def main() -> None:
+    """CLI: write calibration.json and calibration_holds.png into ``--out``."""
+    parser = argparse.ArgumentParser(prog="python -m wam.calibrate", description=__doc__)
+    parser.add_argument("--out", type=Path, default=Path("reports"))
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    results = calibrate()
+    write_json(args.out / "calibration.json", {"results": results, "git_commit": git_commit(),
+                                               "machine": machine()})
+    try:
+        png = holds_figure()
+    except Exception as err:  # no OpenGL: the numbers are still written
+        print(f"warning: no picture: {err}")
+    else:
+        tmp = args.out / ".calibration_holds.png.tmp"
+        tmp.write_bytes(png)
+        os.replace(tmp, args.out / "calibration_holds.png")
+    for key, value in results.items():
+        print(f"{key:28s} Γ_U mean {value['linking_mean']:.2f} "
+              f"[{value['linking_min']:.2f}, {value['linking_max']:.2f}]")
+
+
+if __name__ == "__main__":
+    main()
