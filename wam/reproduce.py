@@ -2,7 +2,8 @@
 
 Presets:
 - ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), a horizontal policy,
-  every evaluation protocol on the W+L seed-0 policy and the horizontal policy, then the
+  every evaluation protocol on the W+L seed-0 policy and the horizontal policy, transport (drag,
+  lift) with the W+L seed-0 policy, the scene calibration, then the
   compact results are published into ``reports/runs`` and the report is written to ``reports/``.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
 ``--check`` regenerates the tables from the committed policies in ``reports/runs`` and fails
@@ -19,6 +20,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from wam.provenance import git_commit, machine, write_json
 
 ROOT = Path(__file__).resolve().parent.parent
 REPORTS = ROOT / "reports"
@@ -77,10 +80,18 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
     eval_extra = SMOKE_EVAL if preset == "smoke" else []
     for rel in EVAL_RUNS:
         _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'", *eval_extra], timings)
+    transport_extra = ["episodes=2", "bodies=[standard]"] if preset == "smoke" else []
+    for task in ("drag", "lift"):
+        _run("transport", ["-m", "wam.transport", f"run_dir='{runs / EVAL_RUNS[0]}'",
+                           f"task={task}", *transport_extra], timings)
+    _run("calibrate", ["-m", "wam.calibrate", "--out", str(out)], timings)
     report_runs = runs
     if preset == "full":
         publish(runs, PUBLISHED)
         report_runs = PUBLISHED
+        write_json(out / "reproduction.json", {
+            "stages": timings, "note": f"`python -m wam.reproduce` at {git_commit()} on "
+            f"{machine()}; stage wall times before the report stage."})
     _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)
     return timings
 

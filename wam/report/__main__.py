@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as dt
+import json
 import os
 import platform
 import shlex
@@ -125,6 +126,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         "machine": f"{platform.node()} ({platform.platform()}, {os.cpu_count()} CPUs)",
         "generated_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
     }
+    for name in ("calibration", "reproduction"):
+        path = out / f"{name}.json"
+        if path.exists():
+            meta[name] = json.loads(path.read_text())
     meta["wall_time_s"] = time.perf_counter() - start
     written = write_report(
         collection,

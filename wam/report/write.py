@@ -474,11 +474,42 @@ def build_readme(
         f"- Training machines: {_unique(collection.complete_runs['machine'])}",
         "",
     ]
+    lines += _stage_sections(meta)
     cmds = _eval_commands(collection)
     if cmds:
         lines += ["Evaluation commands:", "", *cmds, ""]
     lines += ["Runs:", "", *_runs_table(collection), ""]
     return "\n".join(lines)
+
+
+def _stage_sections(meta: Mapping[str, Any]) -> list[str]:
+    """Calibration (``wam.calibrate``) and reproduction timing (``wam.reproduce``), when the
+    output folder holds their ``calibration.json`` / ``reproduction.json``."""
+    lines: list[str] = []
+    calibration = meta.get("calibration")
+    if calibration:
+        lines += ["## Calibration of the scene (before any learning)", "",
+                  "Final Γ_U at the centre of the placement square (`python -m wam.calibrate`; "
+                  "still: 1 episode, waves: 8 phases). The scripted reference hold must reach "
+                  "Γ_U ≥ 2.0 on still bodies with both arms below the shoulders.", "",
+                  "| body / motion | scripted hold | zero action | random |", "|---|---|---|---|"]
+        res = calibration["results"]
+        for key in sorted({k.rsplit("/", 1)[0] for k in res}):
+            cells = [f"{_f(res[f'{key}/{p}']['linking_mean'])} "
+                     f"[{_f(res[f'{key}/{p}']['linking_min'])}, "
+                     f"{_f(res[f'{key}/{p}']['linking_max'])}]"
+                     for p in ("scripted", "zero", "random")]
+            lines.append(f"| {key} | " + " | ".join(cells) + " |")
+        lines += ["", "![calibration](calibration_holds.png)", "",
+                  f"Calibration commit {calibration.get('git_commit', 'n/a')}, machine "
+                  f"{calibration.get('machine', 'n/a')}.", ""]
+    reproduction = meta.get("reproduction")
+    if reproduction:
+        lines += ["## Reproduction wall time", "",
+                  f"{reproduction.get('note', '')}", "", "| stage | wall time (s) |", "|---|---|"]
+        lines += [f"| {k} | {_f(v, 1)} |" for k, v in reproduction["stages"].items()]
+        lines.append("")
+    return lines
 
 
 def _json_default(obj: Any) -> Any:
