@@ -648,3 +648,19 @@ def test_cli_module_end_to_end(runs_root: Path, tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert (out / "README.md").exists() and (out / "results.json").exists()
     assert "--expected-seeds 0-2" in (out / "README.md").read_text()
+
+
+def test_targets_section_reports_met_and_missed() -> None:
+    """Every target appears with its verdict; a missing number says 'no data', never 'met'."""
+    from wam.report.write import _targets_section
+
+    results = {"success": {"standard": {"mean": 99.5}, "slim": {"mean": 97.0}},
+               "noise": {"0.0": [0.2, 1.8]},
+               "training": {"wl": {"success_rate_mean": 0.9}, "w": {"success_rate_mean": 0.8},
+                            "pos": {"success_rate_mean": 0.1}}}
+    text = "\n".join(_targets_section(results))
+    assert "| success, standard (%) | ≥ 99.00 | 99.50 | met |" in text
+    assert "| success, slim (%) | ≥ 98.00 | 97.00 | missed |" in text
+    assert "| success, horizontal (%) | ≥ 95.00 | n/a | no data |" in text
+    assert "| mean final Γ_U, σ = 0 m | ≥ 1.78 | 1.80 | met |" in text
+    assert "W+L (90.0 %) > W (80.0 %) > P (10.0 %) | met |" in text

@@ -453,6 +453,7 @@ def build_readme(
         lines += [f"Null in results.json (no data): {', '.join(nulls)}.", ""]
 
     lines += _transport_section(collection, results, figures, frames or {})
+    lines += _targets_section(results)
 
     lines += ["## Missing or failed runs", ""]
     problems = list(runs["missing"])
@@ -480,6 +481,46 @@ def build_readme(
         lines += ["Evaluation commands:", "", *cmds, ""]
     lines += ["Runs:", "", *_runs_table(collection), ""]
     return "\n".join(lines)
+
+
+TARGETS = (
+    ("success, standard (%)", ("success", "standard", "mean"), 99.0),
+    ("success, slim (%)", ("success", "slim", "mean"), 98.0),
+    ("success, stout (%)", ("success", "stout", "mean"), 95.0),
+    ("success, floating (%)", ("success", "floating", "mean"), 100.0),
+    ("success, horizontal (%)", ("success", "horizontal", "mean"), 95.0),
+    ("mean final Γ_U, σ = 0 m", ("noise", "0.0", -1), 1.78),
+    ("mean final Γ_U, σ = 0.3 m", ("noise", "0.3", -1), 1.70),
+    ("online eval Γ_U by 2000 episodes (W+L)", ("online_eval", "wl", "linking", -1), 1.9),
+)
+"""The project's reproduction targets (the paper's numbers or better, same protocol)."""
+
+
+def _targets_section(results: Mapping) -> list[str]:
+    """Each target with this reproduction's number and whether it is met; never hides a miss."""
+    lines = ["## Targets", "", "The project's targets (the paper's numbers or better, same "
+             "protocol). A missed target is reported as missed; causes are discussed in the "
+             "issue notes, not tuned away.", "", "| target | goal | this reproduction | |",
+             "|---|---|---|---|"]
+    for label, path, goal in TARGETS:
+        value: Any = results
+        for key in path:
+            try:
+                value = value[key]
+            except (KeyError, IndexError, TypeError):
+                value = None
+                break
+        verdict = "no data" if value is None else ("met" if value >= goal else "missed")
+        lines.append(f"| {label} | ≥ {_f(goal)} | {_f(value)} | {verdict} |")
+    training = results.get("training") or {}
+    order = sorted(training, key=lambda k: -(training[k].get("success_rate_mean") or 0.0))
+    if order:
+        rates = {k: 100 * training[k]["success_rate_mean"] for k in order}
+        ours = " > ".join(f"{OBS_LABELS.get(k, k)} ({_f(rates[k], 1)} %)" for k in order)
+        met = order == [k for k in OBS_ORDER if k in training]
+        lines.append(f"| ablation ordering by final success | W+L > W > P | {ours} | "
+                     f"{'met' if met else 'missed'} |")
+    return lines + [""]
 
 
 def _stage_sections(meta: Mapping[str, Any]) -> list[str]:
