@@ -28,7 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs, make_vec_env
-from wam.agents.rollout import EpisodeRecord, run_episodes
+from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
 from wam.config import validate
 from wam.envs.holding import HoldingEnv
 from wam.provenance import git_commit, machine, write_atomic, write_json
@@ -101,16 +101,9 @@ def pictures(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
     for condition, overrides in conditions.items():
         kwargs = env_kwargs(cfg, **overrides)
         env = HoldingEnv(**kwargs, render_mode="rgb_array")
-        obs, info = env.reset(seed=PICTURE_SEED, options={"offset": [0.0, 0.0]})
-        first, first_linking = obs, info["linking"]
-        states, start = None, np.ones(1, dtype=bool)
-        for _ in range(env.max_steps):
-            action, states = model.predict(obs, state=states, episode_start=start,
-                                           deterministic=True)
-            obs, _, terminated, _, info = env.step(action)
-            start = np.zeros(1, dtype=bool)
-            if terminated:
-                break
+        first, first_info, obs, info = deterministic_episode(
+            model, env, PICTURE_SEED, {"offset": [0.0, 0.0]})
+        first_linking = first_info["linking"]
         try:
             image = env.render()
         except Exception as err:  # no OpenGL on this machine: keep the numbers, skip the picture

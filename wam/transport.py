@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig
 
+from wam.agents.rollout import deterministic_episode
 from wam.envs.holding import HoldingEnv
 from wam.provenance import write_atomic
 from wam.sim.humanoid import PRESETS
@@ -86,16 +87,7 @@ class _FrameGrabber:
 
 def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
     """One deterministic holding episode; returns its final info."""
-    obs, info = env.reset(seed=seed)
-    states, start = None, np.ones(1, dtype=bool)
-    for _ in range(env.max_steps):
-        action, states = model.predict(obs, state=states, episode_start=start,
-                                       deterministic=True)
-        obs, _, terminated, _, info = env.step(action)
-        start = np.zeros(1, dtype=bool)
-        if terminated:
-            break
-    return info
+    return deterministic_episode(model, env, seed)[3]
 
 
 def _transport(scene: TransportScene, task: str,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import gymnasium as gym
 import numpy as np
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import VecEnv
@@ -58,3 +59,23 @@ def run_episodes(model: RecurrentPPO, venv: VecEnv, first_seed: int,
                 success=bool(final_info[i].get("success", False)), final_info=final_info[i],
                 first_obs={k: v[i] for k, v in first.items()}, final_obs=final_obs[i]))
     return records
+
+
+def deterministic_episode(model: RecurrentPPO, env: gym.Env, seed: int,
+                          options: dict | None = None) -> tuple[dict, dict, dict, dict]:
+    """One deterministic episode on a single (non-vector) env, carrying the LSTM state.
+
+    Returns ``(first_obs, first_info, final_obs, final_info)``; the env is left at the end of
+    the episode (to render it, or to go on simulating, e.g. a transport).
+    """
+    obs, info = env.reset(seed=seed, options=options)
+    first_obs, first_info = obs, info
+    states, start = None, np.ones(1, dtype=bool)
+    terminated = truncated = False
+    while not (terminated or truncated):
+        action, states = model.predict(obs, state=states, episode_start=start,
+                                       deterministic=True)
+        obs, _, terminated, truncated, info = env.step(action)
+        start = np.zeros(1, dtype=bool)
+    return first_obs, first_info, obs, info
+

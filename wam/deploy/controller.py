@@ -258,15 +258,7 @@ class HoldingController:
     def _observe(self, q: np.ndarray, keypoints: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         robot = self.kinematics.curves(q)
         human = curves_from_keypoints({k: v + BASE_OFFSET for k, v in keypoints.items()})
-        rep = self.build(robot, human)
-        keys = OBS_MODES[self.obs_mode]
-        obs: dict[str, np.ndarray] = {}
-        if "writhe" in keys:
-            obs["writhe"] = rep.writhe.astype(np.float32)
-        if "laplacian" in keys:
-            obs["laplacian"] = rep.laplacian().astype(np.float32)
-        if "positions" in keys:
-            obs["positions"] = rep.points.astype(np.float32)
+        obs = representation.observation(self.build(robot, human), self.obs_mode)
         bad = [k for k, v in obs.items() if not np.isfinite(v).all()]
         if bad:
             raise ValueError(f"the observation ({bad[0]}) is not finite: the skeleton is "

@@ -32,7 +32,7 @@ from wam.sim.humanoid import HumanoidParams, make_params
 from wam.sim.motion import MotionParams
 from wam.sim.scene import DEFAULT_PLACEMENTS, Placement, Scene
 
-OBS_MODES = {"wl": ("writhe", "laplacian"), "w": ("writhe",), "pos": ("positions",)}
+OBS_MODES = representation.OBS_MODES
 SHAPES = {
     "upright": {"writhe": (20, 14), "points": (38, 3)},
     "horizontal": {"writhe": (15, 14), "points": (49, 3)},
@@ -153,15 +153,7 @@ class HoldingEnv(gym.Env):
             noisy = {k: v + self.np_random.normal(0.0, self.noise_sigma, v.shape)
                      for k, v in human.items()}
             rep = self.build(robot, noisy)
-        out: dict[str, np.ndarray] = {}
-        keys = OBS_MODES[self.obs_mode]
-        if "writhe" in keys:
-            out["writhe"] = rep.writhe.astype(np.float32)
-        if "laplacian" in keys:
-            out["laplacian"] = rep.laplacian().astype(np.float32)
-        if "positions" in keys:
-            out["positions"] = rep.points.astype(np.float32)
-        return out
+        return representation.observation(rep, self.obs_mode)
 
     def _info(self, rep: representation.Representation,
               robot: dict[str, np.ndarray]) -> dict[str, Any]:

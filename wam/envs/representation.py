@@ -87,6 +87,15 @@ def _assemble(writhe: np.ndarray, blocks: dict[str, np.ndarray],
 
 
 BUILDERS = {"upright": upright, "horizontal": horizontal}
+OBS_MODES = {"wl": ("writhe", "laplacian"), "w": ("writhe",), "pos": ("positions",)}
+
+
+def observation(rep: Representation, mode: str) -> dict[str, np.ndarray]:
+    """The policy's observation (float32) of a representation in obs mode ``wl``/``w``/``pos``:
+    the one place that decides what each mode sees (the env and ``wam.deploy`` use it)."""
+    parts = {"writhe": lambda: rep.writhe, "laplacian": rep.laplacian,
+             "positions": lambda: rep.points}
+    return {key: parts[key]().astype(np.float32) for key in OBS_MODES[mode]}
 
 
 def arm_heights(robot: dict[str, np.ndarray], reference_z: float) -> tuple[float, float]:
