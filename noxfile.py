@@ -20,9 +20,9 @@ ENV = {"MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "PYTHONHASHSEED": "0"}
 
 
 def _install(session: nox.Session) -> None:
-    """Install CPU torch, then the project and its development tools."""
+    """Install CPU torch, then the project, its development tools and the slurm launcher."""
     session.install(TORCH)
-    session.install("-e", ".[dev]")
+    session.install("-e", ".[dev,slurm]")
 
 
 @nox.session
