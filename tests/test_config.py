@@ -256,15 +256,14 @@ def test_sweep_runs_all_and_rerun_skips_all(cli: Cli, tiny_args: tuple[str, ...]
     ("local", "hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher"),
     ("slurm", "hydra_plugins.hydra_submitit_launcher.submitit_launcher.SlurmLauncher"),
 ])
-def test_launcher_configs_compose(launcher: str, target: str) -> None:
+def test_launcher_configs_compose(compose_cfg: Callable[..., DictConfig], launcher: str,
+                                  target: str) -> None:
     """``hydra/launcher=local`` (joblib, n_jobs 2) and ``=slurm`` (submitit) compose."""
     if launcher == "slurm":
         pytest.importorskip("hydra_plugins.hydra_submitit_launcher",
                             reason="the optional 'slurm' extra is not installed")
-    register_configs()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"hydra/launcher={launcher}"],
-                      return_hydra_config=True)
+    cfg = compose(config_name="config", overrides=[f"hydra/launcher={launcher}"],
+                  return_hydra_config=True)
     assert cfg.hydra.launcher._target_ == target
     if launcher == "local":
         assert cfg.hydra.launcher.n_jobs == 2
