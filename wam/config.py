@@ -13,8 +13,10 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
+from wam.envs.reward import RewardParams
+from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import PRESETS, HumanoidParams, make_params
-from wam.sim.motion import MOTIONS
+from wam.sim.motion import MOTIONS, MotionParams
 
 
 class ConfigError(ValueError):
@@ -56,11 +58,11 @@ class ObsConf:
 class MotionConf:
     """Humanoid motion: ``waves`` (bobbing), ``still``, ``floating`` (fixed, tilted)."""
 
-    name: str = "waves"
-    amplitude: float = 0.125
-    period: float = 4.0
-    tilt_pitch: float = -0.45
-    tilt_roll: float = 0.15
+    name: str = MotionParams.name
+    amplitude: float = MotionParams.amplitude
+    period: float = MotionParams.period
+    tilt_pitch: float = MotionParams.tilt_pitch
+    tilt_roll: float = MotionParams.tilt_roll
 
 
 @dataclass
@@ -76,10 +78,10 @@ class EnvConf:
 
     max_steps: int = 10
     action_scale: float = 0.5
-    beta1: float = 5.0
-    beta2: float = 1.0
-    linking_ref: float = 1.5
-    controller_max_time: float = 2.0
+    beta1: float = RewardParams.beta1
+    beta2: float = RewardParams.beta2
+    linking_ref: float = RewardParams.linking_ref
+    controller_max_time: float = ControllerParams.max_time
 
 
 @dataclass

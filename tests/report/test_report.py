@@ -38,6 +38,7 @@ from wam.report import (
     write_report,
 )
 from wam.report.__main__ import main
+from wam.report.collect import TRANSPORT_COLUMNS
 
 REPO = Path(__file__).resolve().parents[2]
 OBS = ("wl", "w", "pos")
@@ -188,17 +189,7 @@ def _write_transport(ev: Path) -> None:
             rows.append((task, body, k, link, gamma, robot, human, human / robot, held))
     pd.DataFrame(
         rows,
-        columns=[
-            "task",
-            "body",
-            "episode",
-            "final_linking",
-            "gamma_success",
-            "robot_displacement",
-            "humanoid_displacement",
-            "ratio",
-            "held",
-        ],
+        columns=TRANSPORT_COLUMNS,
     ).to_csv(ev / "transport.csv", index=False)
     img = np.zeros((40, 120, 3))
     img[..., 1] = np.linspace(0, 1, 120)[None, :]

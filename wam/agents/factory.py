@@ -6,7 +6,7 @@ from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
@@ -24,9 +24,7 @@ def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
     kwargs: dict[str, Any] = {
         "scenario": cfg.scenario.name,
         "body": body_params(cfg),
-        "motion": MotionParams(name=cfg.motion.name, amplitude=cfg.motion.amplitude,
-                               period=cfg.motion.period, tilt_pitch=cfg.motion.tilt_pitch,
-                               tilt_roll=cfg.motion.tilt_roll),
+        "motion": MotionParams(**OmegaConf.to_container(cfg.motion, resolve=True)),
         "obs": cfg.obs.name,
         "noise_sigma": float(cfg.noise.sigma),
         "max_steps": int(e.max_steps),

@@ -16,7 +16,7 @@ import sys
 from collections.abc import Sequence
 from typing import IO, Any
 
-from wam.deploy.controller import HoldingController
+from wam.deploy.controller import HoldingController, check_names
 
 FIELDS = ("joint_angles", "skeleton", "reset")
 
@@ -34,12 +34,7 @@ def handle_line(controller: HoldingController, line: str) -> dict[str, Any]:
     if not isinstance(request, dict):
         raise ValueError(f"expected a JSON object with {', '.join(FIELDS[:2])}, "
                          f"got {type(request).__name__}")
-    unknown = [k for k in request if k not in FIELDS]
-    if unknown:
-        raise ValueError(f"unknown field {unknown[0]!r}; allowed: {', '.join(FIELDS)}")
-    for key in FIELDS[:2]:
-        if key not in request:
-            raise ValueError(f"missing field {key!r}; required: {', '.join(FIELDS[:2])}")
+    check_names(request, FIELDS, FIELDS[:2], "", "field")
     reset = request.get("reset", False)
     if not isinstance(reset, bool):
         raise ValueError(f"reset={reset!r} is not allowed; allowed: true, false")

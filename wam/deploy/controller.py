@@ -97,6 +97,19 @@ def _shape(value: Any) -> tuple[int, ...] | None:
         return None
 
 
+def check_names(given: Mapping[str, Any], allowed: Sequence[str], required: Sequence[str],
+                prefix: str, kind: str) -> None:
+    """One-line ``ValueError`` for the first name of ``given`` not in ``allowed`` or the first
+    name of ``required`` missing from ``given`` (the one check of every named input)."""
+    unknown = [k for k in given if k not in allowed]
+    if unknown:
+        raise ValueError(f"{prefix}unknown {kind} {unknown[0]!r}; allowed: {', '.join(allowed)}")
+    missing = [k for k in required if k not in given]
+    if missing:
+        raise ValueError(f"{prefix}missing {kind} {missing[0]!r}; "
+                         f"required: {', '.join(required)}")
+
+
 def parse_joint_angles(joint_angles: Mapping[str, Any] | Sequence[float] | np.ndarray,
                        lower: np.ndarray, upper: np.ndarray,
                        tolerance: float = JOINT_TOLERANCE) -> np.ndarray:
@@ -104,12 +117,7 @@ def parse_joint_angles(joint_angles: Mapping[str, Any] | Sequence[float] | np.nd
     within ``[lower - tolerance, upper + tolerance]``; ``ValueError`` otherwise."""
     names = ", ".join(ARM_JOINTS)
     if isinstance(joint_angles, Mapping):
-        unknown = [k for k in joint_angles if k not in ARM_JOINTS]
-        if unknown:
-            raise ValueError(f"joint_angles: unknown joint {unknown[0]!r}; allowed: {names}")
-        missing = [k for k in ARM_JOINTS if k not in joint_angles]
-        if missing:
-            raise ValueError(f"joint_angles: missing joint {missing[0]!r}; required: {names}")
+        check_names(joint_angles, ARM_JOINTS, ARM_JOINTS, "joint_angles: ", "joint")
         q = np.array([_finite_float(joint_angles[k], f"joint_angles[{k!r}]") for k in ARM_JOINTS])
     elif isinstance(joint_angles, str | bytes) or not isinstance(joint_angles,
                                                                  Sequence | np.ndarray):
@@ -138,12 +146,7 @@ def parse_skeleton(skeleton: Mapping[str, Any]) -> dict[str, np.ndarray]:
     if not isinstance(skeleton, Mapping):
         raise ValueError(f"skeleton must be a dict of keypoints ({names}), "
                          f"got {type(skeleton).__name__}")
-    unknown = [k for k in skeleton if k not in KEYPOINTS]
-    if unknown:
-        raise ValueError(f"skeleton: unknown keypoint {unknown[0]!r}; allowed: {names}")
-    missing = [k for k in KEYPOINTS if k not in skeleton]
-    if missing:
-        raise ValueError(f"skeleton: missing keypoint {missing[0]!r}; required: {names}")
+    check_names(skeleton, KEYPOINTS, KEYPOINTS, "skeleton: ", "keypoint")
     out = {}
     for name in KEYPOINTS:
         value = skeleton[name]
