@@ -7,6 +7,7 @@ defaults:
   - motion: waves
   - algo: fast
   - train: default
+  - domain: paper
   - _self_
   - override hydra/sweeper: range
   - override hydra/job_logging: stdout

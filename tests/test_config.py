@@ -144,6 +144,10 @@ def test_validate_returns_an_int_seed_and_leaves_the_input(compose_cfg) -> None:
      (["scenario.name=sideways"], "scenario"),
      (["env.laplacian_graph=never"], "env.laplacian_graph"),
      (["algo.lr_schedule=cosine"], "algo.lr_schedule"),
+     (["algo.obs_norm=running"], "algo.obs_norm"), (["algo.critic=twin"], "algo.critic"),
+     (["domain=wide", "scenario=horizontal"], "domain"),
+     (["domain.dz=[0.1,-0.1]"], "domain.dz"), (["domain.drift_prob=2"], "domain.drift_prob"),
+     (["domain=wide", "domain.body.height=[2.0,1.0]"], "domain.body.height"),
      (["algo=paper", "algo.batch_size=11"], "algo.batch_size")],
 )
 def test_validate_rejects_with_one_line(compose_cfg, overrides: list[str], key: str) -> None:
@@ -310,3 +314,14 @@ def test_launcher_configs_compose(compose_cfg: Callable[..., DictConfig], launch
         assert cfg.hydra.launcher.n_jobs == 2
     else:
         assert cfg.hydra.launcher.cpus_per_task == 8
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in (CONF_DIR / "domain").glob("*.yaml")))
+def test_every_domain_composes_validates_and_builds(compose_cfg, name: str) -> None:
+    """Each ``conf/domain`` option composes, validates and gives a ``Domain`` with its name;
+    ``paper`` randomises nothing beyond the paper's protocol."""
+    from wam.config import domain_of
+
+    domain = domain_of(validate(compose_cfg(f"domain={name}")))
+    assert domain.name == name
+    assert domain.is_paper == (name == "paper")

@@ -23,7 +23,11 @@ if TYPE_CHECKING:
     from conftest import Cli, TinyRun
 
 EPISODE_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_linking", "success",
-                  "wall_time"]
+                  "wall_time", "offset_x", "offset_y", "phase", "dz", "yaw", "roll", "pitch",
+                  "amplitude", "period", "drift_step", "drift_dx", "drift_dy", "body_height",
+                  "body_shoulder_width", "body_torso_width", "body_torso_depth",
+                  "body_upper_arm_length", "body_forearm_length", "body_arm_radius",
+                  "body_arm_abduction", "body_mass"]
 EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
 STEPS = 10  # env.max_steps: every episode has exactly 10 steps
 LINKING_REF = 1.5

@@ -14,6 +14,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
+from wam.envs.domain import Domain, from_dict
 from wam.envs.representation import GRAPHS
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
@@ -87,6 +88,42 @@ class EnvConf:
     laplacian_graph: str = "step"
 
 
+@dataclass
+class DomainBodyConf:
+    """Ranges ``[low, high]`` of the body parameters (``HumanoidParams``); ``null`` = fixed."""
+
+    height: list[float] | None = None
+    shoulder_width: list[float] | None = None
+    torso_width: list[float] | None = None
+    torso_depth: list[float] | None = None
+    upper_arm_length: list[float] | None = None
+    forearm_length: list[float] | None = None
+    arm_radius: list[float] | None = None
+    arm_abduction: list[float] | None = None
+    mass: list[float] | None = None
+
+
+@dataclass
+class DomainConf:
+    """What varies per episode in training (``wam.envs.domain.Domain``; units and reasons in
+    ``conf/domain/*.yaml``). ``paper``: the paper's protocol (placement and wave phase only)."""
+
+    name: str = "paper"
+    body: DomainBodyConf = field(default_factory=DomainBodyConf)
+    square: float | None = None
+    offset: list[float] | None = None
+    dz: list[float] | None = None
+    yaw: list[float] | None = None
+    roll: list[float] | None = None
+    pitch: list[float] | None = None
+    amplitude: list[float] | None = None
+    period: list[float] | None = None
+    drift_prob: float = 0.0
+    drift_distance: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    drift_duration: float = 1.0
+    drift_steps: list[int] = field(default_factory=lambda: [2, 6])
+
+
 LR_SCHEDULES = ("constant", "linear")
 """``constant``: the learning rate throughout; ``linear``: annealed linearly to 0 by the last
 episode (progress is counted in timesteps, so a resumed run continues the same schedule)."""
@@ -113,6 +150,16 @@ class AlgoConf:
     lstm_hidden_size: int = 128
     vec_env: str = "subproc"
     lr_schedule: str = "linear"
+    obs_norm: str = "none"
+    critic: str = "shared"
+
+
+OBS_NORMS = ("none", "data")
+"""``none``: raw observations (the paper); ``data``: each observation entry standardised with a
+mean and scale measured before training (``wam.agents.normalise``), stored in the policy."""
+CRITICS = ("shared", "separate")
+"""``shared``: one LSTM for actor and critic, the value head on its detached output (the
+paper's network); ``separate``: the critic has its own LSTM and trains it."""
 
 
 @dataclass
@@ -140,6 +187,7 @@ class Config:
     train: TrainConf = field(default_factory=TrainConf)
     noise: NoiseConf = field(default_factory=NoiseConf)
     env: EnvConf = field(default_factory=EnvConf)
+    domain: DomainConf = field(default_factory=DomainConf)
     experiment: str = "default"
     runs_root: str = "runs"
     seed: Any = 0
@@ -168,7 +216,22 @@ def body_params(cfg: DictConfig) -> HumanoidParams:
         raise ConfigError(str(err)) from None
 
 
-ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant"}
+def domain_of(cfg: DictConfig) -> Domain:
+    """The training domain of a config, validated (``ConfigError`` names the bad key)."""
+    values = OmegaConf.to_container(cfg.domain, resolve=True)
+    assert isinstance(values, dict)
+    try:
+        domain = from_dict(values)
+        domain.validate(int(cfg.env.max_steps))
+    except (ValueError, TypeError) as err:
+        raise ConfigError(str(err)) from None
+    _check(domain.is_paper or cfg.scenario.name == "upright", "domain", domain.name,
+           "paper for scenario=horizontal (the randomised ranges are the upright person's)")
+    return domain
+
+
+ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant",
+              "algo.obs_norm": "none", "algo.critic": "shared", "domain.name": "paper"}
 """Keys added to the schema after runs were first made, with the value those older runs used
 implicitly (which need not be today's default)."""
 
@@ -226,7 +289,10 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check(a.vec_env in ("subproc", "dummy"), "algo.vec_env", a.vec_env, "subproc, dummy")
     _check(a.lr_schedule in LR_SCHEDULES, "algo.lr_schedule", a.lr_schedule,
            ", ".join(LR_SCHEDULES))
+    _check(a.obs_norm in OBS_NORMS, "algo.obs_norm", a.obs_norm, ", ".join(OBS_NORMS))
+    _check(a.critic in CRITICS, "algo.critic", a.critic, ", ".join(CRITICS))
     body_params(cfg)
+    domain_of(cfg)
     cfg = cfg.copy()
     cfg.seed = seed_int
     return cfg

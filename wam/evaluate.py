@@ -8,6 +8,10 @@ Protocols (all with the deterministic policy, 10 steps, random placement in the 
 - ``floating``: the fixed, tilted humanoid, same protocol.
 - ``noise`` (Fig. 8): σ ∈ ``sigmas`` on the standard body, Γ after every step.
 - ``pictures``: Fig. 4 matrices of one episode and rendered final holds (Fig. 7).
+- ``generalization``: the grid of ``conf/generalization/`` with the open-loop and shuffled
+  controls (``wam.generalization``), and the scripted hold's Γ per condition.
+Every protocol but ``generalization`` runs the paper's test domain whatever the run was trained
+on (placement in the square and wave phase only).
 Results go to ``<run_dir>/eval/`` (written atomically); ``run_dir`` may also be a folder of runs
 (every complete run below it is evaluated). Seeds are fixed, so results are deterministic.
 """
@@ -27,15 +31,23 @@ import torch
 from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 
-from wam.agents.factory import env_kwargs, make_vec_env
+from wam.agents.factory import env_kwargs as run_env_kwargs
+from wam.agents.factory import make_vec_env
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
 from wam.config import load_run_config
+from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
+from wam.generalization import generalization_protocol, load_grid, reachable
 from wam.provenance import git_commit, machine, write_atomic, write_json
 from wam.sim.motion import MotionParams
 
-PROTOCOLS = ("success", "floating", "noise", "pictures")
+PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization")
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
+
+
+def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
+    """The run's env in the paper's test domain (``overrides`` win)."""
+    return run_env_kwargs(cfg, **{"domain": Domain(), **overrides})
 
 
 def find_runs(path: Path) -> list[Path]:
@@ -156,6 +168,13 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
     if "noise" in protocols and cfg.scenario.name == "upright":
         _write_csv(out / "noise.csv", noise_protocol(cfg, model, list(ecfg.sigmas),
                                                      ecfg.episodes, ecfg.n_envs))
+    if "generalization" in protocols and cfg.scenario.name == "upright":
+        g = ecfg.generalization
+        grid = load_grid(g.conditions)
+        _write_csv(out / "generalization.csv", generalization_protocol(
+            cfg, model, grid, int(g.episodes), int(g.control_episodes), ecfg.n_envs,
+            bool(g.get("controls", True))))
+        _write_csv(out / "reachable.csv", reachable(cfg, grid))
     if "pictures" in protocols:
         shown = dict(conditions)
         if cfg.scenario.name == "upright":

@@ -383,3 +383,41 @@ def test_invalid_configurations() -> None:
         make_policy(use_sde=True)
     with pytest.raises(ValueError):
         make_policy(initial_std=1e-4)
+
+
+def test_normalising_extractor_standardises_and_round_trips(tmp_path: Path) -> None:
+    """``normalize=True``: features of x under (mean, scale) equal those of (x - mean) / scale
+    without normalisation; the buffers are saved and loaded with the policy."""
+    space = obs_space("wl", "upright")
+    plain = make_policy("wl")
+    norm = make_policy("wl", features_extractor_kwargs={"normalize": True})
+    norm.load_state_dict(plain.state_dict(), strict=False)
+    rng = np.random.default_rng(0)
+    stats = {k: (rng.normal(0, 0.01, b.shape), rng.uniform(0.001, 0.01, b.shape))
+             for k, b in space.spaces.items()}
+    norm.features_extractor.set_normalisation(stats)
+    obs = random_obs(space, 3)
+    shifted = {k: (v - th.as_tensor(stats[k][0], dtype=th.float32))
+               / th.as_tensor(stats[k][1], dtype=th.float32) for k, v in obs.items()}
+    with th.no_grad():
+        th.testing.assert_close(norm.features_extractor(obs), plain.features_extractor(shifted))
+    assert "features_extractor.obs_scale_writhe" in norm.state_dict()
+    with pytest.raises(ValueError, match="normalize=False"):
+        plain.features_extractor.set_normalisation(stats)
+    bad = dict(stats, writhe=(stats["writhe"][0], np.zeros(space["writhe"].shape)))
+    with pytest.raises(ValueError, match="scales > 0"):
+        norm.features_extractor.set_normalisation(bad)
+
+
+def test_separate_critic_trains_its_own_lstm() -> None:
+    """``shared_lstm=False, enable_critic_lstm=True``: the critic has an LSTM, and a value-loss
+    step changes it (the shared variant detaches the LSTM before the value head)."""
+    env = DummyVecEnv([DummyTopologyEnv, DummyTopologyEnv])
+    model = RecurrentPPO(TopologyLstmPolicy, env, n_steps=20, batch_size=40, n_epochs=2,
+                         seed=0, device="cpu",
+                         policy_kwargs={"shared_lstm": False, "enable_critic_lstm": True})
+    assert model.policy.lstm_critic is not None
+    before = {k: v.clone() for k, v in model.policy.lstm_critic.state_dict().items()}
+    model.learn(total_timesteps=80)
+    after = model.policy.lstm_critic.state_dict()
+    assert any(not th.equal(before[k], after[k]) for k in before)

@@ -19,8 +19,11 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 from tqdm import tqdm
 
+from wam.envs.domain import RECORD_KEYS as DOMAIN_RECORD_KEYS
+
 EPISODE_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_linking", "success",
-                  "wall_time"]
+                  "wall_time", *DOMAIN_RECORD_KEYS]
+"""``episodes.csv``: the episode's outcome, then what its domain drew (``wam.envs.domain``)."""
 EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
 
 
@@ -127,6 +130,7 @@ class TrainingMonitor(BaseCallback):
                 "reward_mean": self.ep_reward[i] / max(self.ep_len[i], 1),
                 "reward_sum": self.ep_reward[i], "final_linking": linking,
                 "success": int(success), "wall_time": round(self.wall_time(), 3),
+                **{k: round(v, 6) for k, v in info.get("domain", {}).items()},
             })
             self.recent.append((linking, success))
             self.ep_reward[i], self.ep_len[i] = 0.0, 0

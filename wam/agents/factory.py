@@ -12,7 +12,8 @@ from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 from wam.agents.policy import TopologyLstmPolicy
-from wam.config import body_params
+from wam.agents.normalise import measure
+from wam.config import body_params, domain_of
 from wam.envs.holding import HoldingEnv
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
@@ -33,6 +34,7 @@ def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
         "reward_params": RewardParams(beta1=e.beta1, beta2=e.beta2, linking_ref=e.linking_ref),
         "controller": ControllerParams(max_time=e.controller_max_time),
         "laplacian_graph": str(e.laplacian_graph),
+        "domain": domain_of(cfg),
     }
     kwargs.update(overrides)
     return kwargs
@@ -51,10 +53,25 @@ def make_vec_env(kwargs: dict[str, Any], n_envs: int, seed: int, kind: str = "su
     return venv
 
 
-def build_model(cfg: DictConfig, venv: VecEnv, tensorboard_log: str | None) -> RecurrentPPO:
-    """RecurrentPPO with the paper's network, configured by ``cfg.algo``."""
+def policy_kwargs(cfg: DictConfig) -> dict[str, Any]:
+    """The policy's constructor arguments of a config (``algo.*``): the architecture that a
+    saved state dict of the run fits."""
     a = cfg.algo
-    return RecurrentPPO(
+    kwargs: dict[str, Any] = {"initial_std": a.initial_std, "lstm_hidden_size": a.lstm_hidden_size}
+    if a.obs_norm == "data":
+        kwargs["features_extractor_kwargs"] = {"normalize": True}
+    if a.critic == "separate":
+        kwargs.update(shared_lstm=False, enable_critic_lstm=True)
+    return kwargs
+
+
+def build_model(cfg: DictConfig, venv: VecEnv, tensorboard_log: str | None,
+                fit_normalisation: bool = True) -> RecurrentPPO:
+    """RecurrentPPO with the paper's network, configured by ``cfg.algo``. With
+    ``algo.obs_norm=data`` and ``fit_normalisation`` the observation scales are measured on the
+    training env (``wam.agents.normalise``); pass ``False`` when a state dict will be loaded."""
+    a = cfg.algo
+    model = RecurrentPPO(
         TopologyLstmPolicy,
         venv,
         learning_rate=(LinearSchedule(a.learning_rate, 0.0, 1.0) if a.lr_schedule == "linear"
@@ -68,9 +85,13 @@ def build_model(cfg: DictConfig, venv: VecEnv, tensorboard_log: str | None) -> R
         ent_coef=a.ent_coef,
         vf_coef=a.vf_coef,
         max_grad_norm=a.max_grad_norm,
-        policy_kwargs={"initial_std": a.initial_std, "lstm_hidden_size": a.lstm_hidden_size},
+        policy_kwargs=policy_kwargs(cfg),
         tensorboard_log=tensorboard_log,
         seed=int(cfg.seed),
         device="cpu",
         verbose=0,
     )
+    if a.obs_norm == "data" and fit_normalisation:
+        stats = measure(env_kwargs(cfg), float(a.initial_std))
+        model.policy.features_extractor.set_normalisation(stats)
+    return model

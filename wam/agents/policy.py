@@ -46,9 +46,15 @@ class TopologyExtractor(BaseFeaturesExtractor):
     ``Linear + ReLU`` of width ``features_dim``. Keys are processed in sorted order so that the
     parameter layout (and the concatenation order) does not depend on the order of the ``Dict``.
 
+    With ``normalize=True`` every observation entry is first standardised,
+    ``(x - mean) / scale``, with per-entry buffers ``obs_mean_<key>``/``obs_scale_<key>`` (identity
+    until :meth:`set_normalisation` fills them; saved in the ``state_dict``, so a deployed or
+    exported policy carries its own normalisation).
+
     :param observation_space: ``spaces.Dict`` of ``Box`` spaces, at least one key.
     :param branch_dim: width of each per-key first layer.
     :param features_dim: width of the second (merging) layer, i.e. the LSTM input size.
+    :param normalize: standardise the inputs with the stored per-entry mean and scale.
     """
 
     def __init__(
@@ -56,6 +62,7 @@ class TopologyExtractor(BaseFeaturesExtractor):
         observation_space: gym.Space,
         branch_dim: int = 128,
         features_dim: int = 128,
+        normalize: bool = False,
     ) -> None:
         if not isinstance(observation_space, spaces.Dict) or len(observation_space.spaces) == 0:
             raise ValueError(
@@ -83,6 +90,23 @@ class TopologyExtractor(BaseFeaturesExtractor):
             nn.Linear(branch_dim * len(self.keys), features_dim),
             nn.ReLU(),
         )
+        self.normalize = bool(normalize)
+        if self.normalize:
+            for key in self.keys:
+                shape = observation_space.spaces[key].shape
+                self.register_buffer(f"obs_mean_{key}", th.zeros(shape))
+                self.register_buffer(f"obs_scale_{key}", th.ones(shape))
+
+    def set_normalisation(self, stats: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
+        """Store per-entry ``(mean, scale)`` arrays (each of the key's shape, scale > 0)."""
+        if not self.normalize:
+            raise ValueError("this extractor was built with normalize=False")
+        for key in self.keys:
+            mean, scale = stats[key]
+            if not (np.all(np.isfinite(mean)) and np.all(np.asarray(scale) > 0)):
+                raise ValueError(f"normalisation of {key!r} needs finite means and scales > 0")
+            getattr(self, f"obs_mean_{key}").copy_(th.as_tensor(mean, dtype=th.float32))
+            getattr(self, f"obs_scale_{key}").copy_(th.as_tensor(scale, dtype=th.float32))
 
     def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
         """Map a batch of observations to features.
@@ -90,7 +114,12 @@ class TopologyExtractor(BaseFeaturesExtractor):
         :param observations: ``{key: (B, *shape)}`` float tensors (the keys of the space).
         :return: ``(B, features_dim)`` features.
         """
-        branch_out = [self.branches[key](observations[key]) for key in self.keys]
+        branch_out = []
+        for key in self.keys:
+            x = observations[key]
+            if self.normalize:
+                x = (x - getattr(self, f"obs_mean_{key}")) / getattr(self, f"obs_scale_{key}")
+            branch_out.append(self.branches[key](x))
         return self.merge(th.cat(branch_out, dim=1))
 
 

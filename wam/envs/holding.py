@@ -25,11 +25,13 @@ import numpy as np
 from gymnasium import spaces
 
 from wam.envs import representation
+from wam.envs.domain import Domain, from_dict
+from wam.envs.domain import sample as domain_sample
 from wam.envs.reward import RewardParams, reward
 from wam.sim.baxter import POSES
 from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import HumanoidParams, make_params
-from wam.sim.motion import MotionParams
+from wam.sim.motion import Drift, MotionParams
 from wam.sim.scene import DEFAULT_PLACEMENTS, Placement, Scene
 
 OBS_MODES = representation.OBS_MODES
@@ -90,6 +92,8 @@ class HoldingEnv(gym.Env):
         start_pose: name of the arms' start pose in ``wam.sim.baxter.POSES``.
         laplacian_graph: ``step`` (Delaunay graph of the current points every step) or
             ``episode`` (the graph of the episode's first observation, kept for the episode).
+        domain: what varies per episode (``wam.envs.domain.Domain`` or a mapping); default the
+            paper's protocol (placement in the square and the wave phase only).
         render_mode: ``rgb_array`` or ``human``.
     """
 
@@ -109,6 +113,7 @@ class HoldingEnv(gym.Env):
         placement: Placement | dict[str, Any] | None = None,
         start_pose: str = "spawn",
         laplacian_graph: str = "step",
+        domain: Domain | dict[str, Any] | None = None,
         render_mode: str | None = None,
         render_size: tuple[int, int] = (480, 640),
     ) -> None:
@@ -132,7 +137,13 @@ class HoldingEnv(gym.Env):
         self._graph: np.ndarray | None = None
         self.reward_params = reward_params or RewardParams()
         self.body = _as_body(body)
-        self.scene = Scene(self.body, scenario, _as_motion(motion), controller, placement)
+        self.domain = from_dict(domain) if isinstance(domain, dict) else (domain or Domain())
+        self.domain.validate(self.max_steps)
+        self._scene_args = (scenario, _as_motion(motion), controller, placement)
+        self.scene = Scene(self.body, *self._scene_args)
+        self._scene_body = self.body
+        self._drift: Drift | None = None
+        self._record: dict[str, float] = {}
         self.start_qpos = POSES[start_pose].copy()
         self.build = representation.BUILDERS[scenario]
         shapes = SHAPES[scenario]
@@ -187,14 +198,22 @@ class HoldingEnv(gym.Env):
     # --- gymnasium API ---------------------------------------------------------------------
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[dict[str, np.ndarray], dict]:
-        """New episode: humanoid placed uniformly in the square, random wave phase."""
+        """New episode: humanoid placed uniformly in the square, random wave phase, and
+        whatever else the env's domain randomises (``info["domain"]`` has the drawn values).
+        ``options={"offset": [x, y]}`` fixes the placement offset."""
         super().reset(seed=seed)
-        half = self.scene.placement.square / 2
-        offset = self.np_random.uniform(-half, half, size=2)
-        phase = float(self.np_random.uniform(0.0, 2 * np.pi))
+        draw = domain_sample(self.domain, self.np_random, self.body,
+                             self.scene.placement.square, self.scene.motion_params)
+        offset = draw.offset
         if options and "offset" in options:
             offset = np.asarray(options["offset"], dtype=float)
-        self.scene.reset(self.start_qpos, offset, phase)
+        if draw.body != self._scene_body:
+            self.close()
+            self.scene = Scene(draw.body, *self._scene_args)
+            self._scene_body = draw.body
+        self.scene.reset(self.start_qpos, offset, draw.phase, draw.condition)
+        self._drift = draw.drift
+        self._record = dict(draw.record, offset_x=float(offset[0]), offset_y=float(offset[1]))
         self._t = 0
         self._graph = None
         rep, robot, human = self._measure()
@@ -203,6 +222,7 @@ class HoldingEnv(gym.Env):
         self._last_obs = obs
         info = self._info(rep, robot)
         info["offset"] = offset.copy()
+        info["domain"] = dict(self._record)
         return obs, info
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
@@ -214,12 +234,14 @@ class HoldingEnv(gym.Env):
             raise ValueError(f"action must be finite, got {action.tolist()}")
         target = self.scene.arm_qpos() + self.action_scale * action
         report = self.scene.move_arms(target)
+        if report.stable and self._drift is not None and self._t == self._drift.step:
+            report = self.scene.drift(self._drift)
         self._t += 1
         if not (report.stable and self.scene.is_finite()):
             info = {"linking": self._linking, "terms": {}, "z_r": 0.0, "z_l": 0.0,
                     "success": False, "is_success": False, "unstable": True, "step": self._t,
                     "settle_time": report.time, "settled": False, "contacts": 0.0,
-                    "contact_force": 0.0}
+                    "contact_force": 0.0, "domain": dict(self._record)}
             return self._last_obs, 0.0, True, False, info
         rep, robot, human = self._measure()
         info = self._info(rep, robot)
@@ -229,7 +251,8 @@ class HoldingEnv(gym.Env):
         self._last_obs = obs
         terminated = self._t >= self.max_steps
         info.update(self.scene.contact_summary())
-        info.update(settle_time=report.time, settled=report.settled, unstable=False)
+        info.update(settle_time=report.time, settled=report.settled, unstable=False,
+                    domain=dict(self._record))
         if terminated:
             info["is_success"] = info["success"]
         if self.render_mode == "human":

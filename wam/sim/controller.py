@@ -105,3 +105,17 @@ class JointController:
                     settled = True
                     break
         return SettleReport(substeps * m.opt.timestep, settled, True, substeps)
+
+    def hold(self, duration: float) -> SettleReport:
+        """Keep the current joint references for ``duration`` simulated seconds (whatever
+        moves meanwhile, e.g. a drifting person, moves against the arms' compliance)."""
+        m, d, p = self.model, self.data, self.params
+        chunk = p.substeps_per_check
+        substeps = 0
+        for _ in range(int(round(duration / (m.opt.timestep * chunk)))):
+            self.on_substep()
+            mujoco.mj_step(m, d, nstep=chunk)
+            substeps += chunk
+            if not (np.isfinite(d.qacc).all() and np.abs(d.qvel).max() < 1e3):
+                return SettleReport(substeps * m.opt.timestep, False, False, substeps)
+        return SettleReport(substeps * m.opt.timestep, True, True, substeps)

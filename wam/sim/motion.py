@@ -1,4 +1,5 @@
-"""How the humanoid's anchor moves: waves (vertical sinusoid), still, floating (fixed, tilted)."""
+"""How the humanoid's anchor moves: waves (vertical sinusoid), still, floating (fixed, tilted),
+plus an optional sideways *drift* (a current carrying the person) that starts mid-episode."""
 
 from __future__ import annotations
 
@@ -43,26 +44,75 @@ def euler_to_quat(roll: float, pitch: float, yaw: float) -> np.ndarray:
     ])
 
 
+@dataclass(frozen=True)
+class Drift:
+    """A current that carries the person sideways/forwards once, mid-episode.
+
+    Attributes:
+        step: the env step (0-based) after whose arm move the current carries the person; the
+            scene then runs for ``duration`` with the arms holding, so the next observation
+            shows the person displaced.
+        dx: displacement along world x (away from the robot), metres.
+        dy: displacement along world y, metres.
+        duration: seconds over which the displacement builds up (smoothstep), > 0.
+    """
+
+    step: int
+    dx: float
+    dy: float
+    duration: float = 1.0
+
+    def offset(self, elapsed: float) -> np.ndarray:
+        """Horizontal displacement ``elapsed`` seconds after the current set in (0 before)."""
+        u = min(max(elapsed / self.duration, 0.0), 1.0)
+        s = u * u * (3.0 - 2.0 * u)
+        return np.array([self.dx * s, self.dy * s, 0.0])
+
+
 class AnchorMotion:
-    """Position and orientation of the humanoid's anchor over simulated time."""
+    """Position and orientation of the humanoid's anchor over simulated time.
+
+    Args:
+        params: the motion (waves/still/floating) and its amplitude, period and tilt.
+        base_pos: the anchor's rest position (world, metres).
+        base_quat: the scenario's base orientation (w, x, y, z).
+        phase: wave phase at ``t = 0`` (rad).
+        yaw: extra rotation of the person about the vertical (rad), applied first.
+        tilt: ``(roll, pitch)`` (rad) to apply whatever the motion; ``None``: the motion's own
+            tilt for ``floating``, none otherwise (the paper's protocol).
+    """
 
     def __init__(self, params: MotionParams, base_pos: np.ndarray, base_quat: np.ndarray,
-                 phase: float) -> None:
+                 phase: float, yaw: float = 0.0,
+                 tilt: tuple[float, float] | None = None) -> None:
         self.params = params
         self.base_pos = np.asarray(base_pos, dtype=float)
         self.phase = float(phase)
-        if params.name == "floating":
-            tilt = euler_to_quat(params.tilt_roll, params.tilt_pitch, 0.0)
-            self.quat = _quat_mul(np.asarray(base_quat, dtype=float), tilt)
-        else:
-            self.quat = np.asarray(base_quat, dtype=float)
+        quat = np.asarray(base_quat, dtype=float)
+        if yaw != 0.0:
+            quat = _quat_mul(euler_to_quat(0.0, 0.0, yaw), quat)
+        if tilt is None and params.name == "floating":
+            tilt = (params.tilt_roll, params.tilt_pitch)
+        if tilt is not None:
+            quat = _quat_mul(quat, euler_to_quat(tilt[0], tilt[1], 0.0))
+        self.quat = quat
+        self.drift: Drift | None = None
+        self.drift_t0 = math.inf
+
+    def start_drift(self, drift: Drift, t: float) -> None:
+        """Let ``drift`` set in at simulated time ``t``."""
+        self.drift, self.drift_t0 = drift, float(t)
 
     def position(self, t: float) -> np.ndarray:
-        """Anchor position at time ``t``: bobbing vertically only in ``waves`` mode."""
-        if self.params.name != "waves":
-            return self.base_pos.copy()
-        dz = self.params.amplitude * math.sin(2 * math.pi * t / self.params.period + self.phase)
-        return self.base_pos + np.array([0.0, 0.0, dz])
+        """Anchor position at time ``t``: bobbing vertically only in ``waves`` mode, plus the
+        drift's displacement once it has set in."""
+        pos = self.base_pos.copy()
+        if self.params.name == "waves":
+            pos[2] += self.params.amplitude * math.sin(
+                2 * math.pi * t / self.params.period + self.phase)
+        if self.drift is not None and t >= self.drift_t0:
+            pos += self.drift.offset(t - self.drift_t0)
+        return pos
 
 
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -24,7 +24,7 @@ from wam.sim.humanoid import (
     body_keypoints,
     skeleton_curves,
 )
-from wam.sim.motion import AnchorMotion, MotionParams
+from wam.sim.motion import AnchorMotion, Drift, MotionParams
 
 SCENARIOS = ("upright", "horizontal")
 LYING_ARM_ABDUCTION = 0.10
@@ -45,6 +45,23 @@ class Placement:
     y: float = 0.0
     z: float = 1.20
     square: float = 0.40
+
+
+@dataclass(frozen=True)
+class EpisodeCondition:
+    """What a randomised episode changes on top of the scene (defaults: nothing).
+
+    Attributes:
+        motion: this episode's motion (amplitude, period) instead of the scene's.
+        dz: shift of the shoulder height (upright) or body axis (horizontal), metres.
+        yaw: rotation of the person about the vertical, rad.
+        tilt: ``(roll, pitch)`` of the person, rad, whatever the motion; ``None``: the motion's.
+    """
+
+    motion: MotionParams | None = None
+    dz: float = 0.0
+    yaw: float = 0.0
+    tilt: tuple[float, float] | None = None
 
 
 DEFAULT_PLACEMENTS = {
@@ -164,15 +181,19 @@ class Scene:
         return np.array([i for i, n in enumerate(names) if n.startswith(prefixes)], dtype=int)
 
     # --- episode set-up -------------------------------------------------------------------
-    def reset(self, arm_qpos: np.ndarray, offset_xy: np.ndarray, phase: float) -> None:
+    def reset(self, arm_qpos: np.ndarray, offset_xy: np.ndarray, phase: float,
+              condition: EpisodeCondition | None = None) -> None:
         """Put the arms at ``arm_qpos`` (at rest) and the humanoid at the square's centre plus
-        ``offset_xy`` with wave phase ``phase``; zero time and velocities."""
+        ``offset_xy`` with wave phase ``phase``; zero time and velocities. ``condition``
+        changes this episode's motion, height, yaw and tilt (``None``: the scene's own)."""
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         p = self.placement
-        base = np.array([p.x + offset_xy[0], p.y + offset_xy[1], p.z])
-        self.anchor_motion = AnchorMotion(self.motion_params, base,
-                                          _humanoid_base_quat(self.scenario), phase)
+        c = condition or EpisodeCondition()
+        base = np.array([p.x + offset_xy[0], p.y + offset_xy[1], p.z + c.dz])
+        self.anchor_motion = AnchorMotion(c.motion or self.motion_params, base,
+                                          _humanoid_base_quat(self.scenario), phase,
+                                          yaw=c.yaw, tilt=c.tilt)
         d.qpos[self.qpos_idx] = arm_qpos
         d.ctrl[self.act_idx] = arm_qpos
         pos = self.anchor_motion.position(0.0)
@@ -181,6 +202,15 @@ class Scene:
         d.mocap_pos[self.anchor_mocap] = pos
         d.mocap_quat[self.anchor_mocap] = self.anchor_motion.quat
         mujoco.mj_forward(m, d)
+
+    def drift(self, drift: Drift) -> SettleReport:
+        """A current carries the person now: the drift sets in and the scene runs for its
+        duration with the arms keeping their joint references (``wam.sim.motion.Drift``)."""
+        assert self.anchor_motion is not None
+        self.anchor_motion.start_drift(drift, self.data.time)
+        report = self.controller.hold(drift.duration)
+        mujoco.mj_forward(self.model, self.data)
+        return report
 
     def _drive_anchor(self) -> None:
         """Move the mocap anchor to where the waves put it now."""
@@ -244,4 +274,4 @@ class Scene:
                     and np.abs(d.qvel).max(initial=0.0) < 1e3)
 
 
-__all__ = ["Scene", "Placement", "SCENARIOS", "DEFAULT_PLACEMENTS", "CURVE_SEGMENTS"]
+__all__ = ["Scene", "Placement", "EpisodeCondition", "SCENARIOS", "DEFAULT_PLACEMENTS", "CURVE_SEGMENTS"]

@@ -60,7 +60,7 @@ from wam.sim.baxter import TORSO_BODY, TORSO_HEIGHT
 from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import HumanoidParams
 from wam.sim.motion import MotionParams
-from wam.sim.scene import Placement, Scene
+from wam.sim.scene import EpisodeCondition, Placement, Scene
 
 TASKS = ("drag", "lift")
 
@@ -222,12 +222,13 @@ class TransportScene(Scene):
         seat.add_geom(name="seat", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(SEAT_HALF),
                       rgba=[0.35, 0.45, 0.55, 1.0], friction=[0.8, 0.02, 0.001])
 
-    def reset(self, arm_qpos: np.ndarray, offset_xy: np.ndarray, phase: float) -> None:
+    def reset(self, arm_qpos: np.ndarray, offset_xy: np.ndarray, phase: float,
+              condition: EpisodeCondition | None = None) -> None:
         """As ``Scene.reset``, and undo a previous transport (weightless humanoid in water,
         seat away)."""
         self.model.body_gravcomp[self.humanoid_body] = 1.0
         self.model.dof_damping[self.h_qvel:self.h_qvel + 6] = self.water_damping
-        super().reset(arm_qpos, offset_xy, phase)
+        super().reset(arm_qpos, offset_xy, phase, condition)
 
     # --- reading --------------------------------------------------------------------------
     def base_position(self) -> np.ndarray:

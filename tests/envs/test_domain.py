@@ -1,0 +1,145 @@
+"""Tests of the per-episode randomisation (``wam.envs.domain``) and the drift."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wam.envs.domain import BODY_KEYS, RECORD_KEYS, Domain, from_dict, sample
+from wam.envs.holding import HoldingEnv
+from wam.sim.humanoid import make_params
+from wam.sim.motion import Drift, MotionParams
+
+WIDE = Domain(name="wide", body={"height": (1.5, 2.0), "shoulder_width": (0.34, 0.5),
+                                 "torso_width": (0.24, 0.7), "mass": (55.0, 105.0)},
+              square=0.5, dz=(-0.05, 0.05), yaw=(-0.26, 0.26), pitch=(-0.5, 0.05),
+              roll=(-0.2, 0.2), amplitude=(0.0, 0.14), period=(3.0, 6.0), drift_prob=0.5,
+              drift_distance=(0.0, 0.15))
+
+
+def test_paper_domain_draws_like_the_paper_protocol() -> None:
+    """The paper domain consumes the generator exactly as the env always did: offset, then
+    phase, nothing else; the body and the motion stay the env's."""
+    body, motion = make_params("standard"), MotionParams()
+    draw = sample(Domain(), np.random.default_rng(3), body, 0.4, motion)
+    rng = np.random.default_rng(3)
+    offset = rng.uniform(-0.2, 0.2, size=2)
+    phase = float(rng.uniform(0.0, 2 * np.pi))
+    np.testing.assert_array_equal(draw.offset, offset)
+    assert draw.phase == phase and draw.body is body and draw.drift is None
+    assert draw.condition.motion is None and draw.condition.tilt is None
+    assert draw.condition.dz == 0.0 and draw.condition.yaw == 0.0
+    assert rng.uniform() == np.random.default_rng(3).uniform(size=4)[3]
+    assert Domain().is_paper and not WIDE.is_paper
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_wide_draws_lie_in_their_ranges(seed: int) -> None:
+    draw = sample(WIDE, np.random.default_rng(seed), make_params("standard"), 0.4,
+                  MotionParams())
+    r = draw.record
+    assert set(r) == set(RECORD_KEYS)
+    assert abs(r["offset_x"]) <= 0.25 and abs(r["offset_y"]) <= 0.25
+    for key in ("dz", "yaw", "pitch", "roll", "amplitude", "period"):
+        lo, hi = getattr(WIDE, key)
+        assert lo <= r[key] <= hi, key
+    assert 1.5 <= draw.body.height <= 2.0 and 55.0 <= draw.body.mass <= 105.0
+    draw.body.validate()  # the torso is narrowed to what the shoulders allow
+    assert draw.body.torso_depth == make_params("standard").torso_depth  # no range: fixed
+    if draw.drift is None:
+        assert r["drift_step"] == -1.0
+    else:
+        assert 2 <= draw.drift.step <= 6
+        assert math.hypot(draw.drift.dx, draw.drift.dy) <= 0.15 + 1e-12
+
+
+def test_draws_are_deterministic_per_seed() -> None:
+    a = sample(WIDE, np.random.default_rng(11), make_params("slim"), 0.4, MotionParams())
+    b = sample(WIDE, np.random.default_rng(11), make_params("slim"), 0.4, MotionParams())
+    assert a.record == b.record and a.body == b.body
+
+
+def test_fixed_offset_and_degenerate_ranges() -> None:
+    d = Domain(offset=(0.3, -0.1), dz=(0.09, 0.09), drift_prob=1.0, drift_distance=(0.2, 0.2))
+    draw = sample(d, np.random.default_rng(0), make_params("standard"), 0.4, MotionParams())
+    np.testing.assert_array_equal(draw.offset, [0.3, -0.1])
+    assert draw.record["dz"] == 0.09
+    assert draw.drift is not None
+    assert math.hypot(draw.drift.dx, draw.drift.dy) == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("bad, match", [
+    (dict(dz=(0.1, -0.1)), r"domain.dz=\[0.1, -0.1\]"),
+    (dict(yaw=(0.0, math.nan)), "domain.yaw"),
+    (dict(body={"height": (2.0, 1.0)}), "domain.body.height"),
+    (dict(body={"wings": (0.0, 1.0)}), "domain.body.wings is not a body parameter"),
+    (dict(amplitude=(0.0, 0.9)), "domain.amplitude"),
+    (dict(drift_prob=1.5), "domain.drift_prob"),
+    (dict(drift_prob=0.5, drift_steps=(2, 10)), "domain.drift_steps"),
+])
+def test_validate_names_the_bad_key(bad: dict, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        Domain(**bad).validate(10)
+
+
+def test_from_dict_turns_lists_into_ranges_and_refuses_unknown_keys() -> None:
+    d = from_dict({"name": "x", "dz": [0.0, 0.1], "body": {"height": [1.6, 1.7], "mass": None},
+                   "drift_steps": [1, 3]})
+    assert d.dz == (0.0, 0.1) and d.body == {"height": (1.6, 1.7)} and d.drift_steps == (1, 3)
+    with pytest.raises(ValueError, match="domain.colour is not a domain key"):
+        from_dict({"colour": 1})
+    assert set(BODY_KEYS) == {f.name for f in dataclasses.fields(make_params("standard"))}
+
+
+def test_drift_offset_builds_up_smoothly() -> None:
+    drift = Drift(step=3, dx=0.12, dy=-0.05, duration=1.0)
+    np.testing.assert_array_equal(drift.offset(-0.5), [0.0, 0.0, 0.0])
+    np.testing.assert_allclose(drift.offset(0.5), [0.06, -0.025, 0.0])
+    np.testing.assert_allclose(drift.offset(3.0), [0.12, -0.05, 0.0])
+
+
+def test_env_applies_the_drift_at_its_step() -> None:
+    """With a drift every episode, the person ends displaced by the drift; without, not."""
+    domain = Domain(drift_prob=1.0, drift_distance=(0.15, 0.15), drift_steps=(2, 2))
+    env = HoldingEnv(motion="still", domain=domain)
+    _, info = env.reset(seed=4)
+    start = env.scene.humanoid_pose()[0]
+    for t in range(10):
+        _, _, _, _, info = env.step(np.zeros(14))
+        if t == 1:  # before the drift's step the person has not moved sideways
+            assert np.linalg.norm((env.scene.humanoid_pose()[0] - start)[:2]) < 0.02
+    moved = env.scene.humanoid_pose()[0] - start
+    d = info["domain"]
+    np.testing.assert_allclose(moved[:2], [d["drift_dx"], d["drift_dy"]], atol=0.03)
+    assert d["drift_step"] == 2.0
+    env.close()
+
+
+def test_env_rebuilds_the_scene_for_a_drawn_body() -> None:
+    env = HoldingEnv(domain=Domain(body={"height": (1.5, 2.0)}))
+    _, a = env.reset(seed=0)
+    ha = env.scene.humanoid.height
+    _, b = env.reset(seed=1)
+    assert ha == a["domain"]["body_height"] and env.scene.humanoid.height == b["domain"]["body_height"]
+    assert ha != env.scene.humanoid.height
+    env.close()
+
+
+def test_paper_env_is_unchanged_by_the_domain_argument() -> None:
+    """``domain=Domain()`` and no domain give the same episode, bit for bit."""
+    a, b = HoldingEnv(), HoldingEnv(domain=Domain())
+    oa, _ = a.reset(seed=9)
+    ob, _ = b.reset(seed=9)
+    for _ in range(3):
+        act = np.full(14, 0.3)
+        oa, ra, *_ = a.step(act)
+        ob, rb, *_ = b.step(act)
+        assert ra == rb
+    for k in oa:
+        np.testing.assert_array_equal(oa[k], ob[k])

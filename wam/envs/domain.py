@@ -1,0 +1,203 @@
+"""Training-time randomisation: what varies from one episode to the next, and by how much.
+
+A ``Domain`` holds ranges ``(low, high)`` for the body parameters, the placement, the person's
+orientation, the waves and a mid-episode drift; ``None`` keeps the env's fixed value. The
+``paper`` domain randomises only what the paper does (placement in the square, wave phase), so
+the paper's protocol is reproduced draw for draw. ``sample`` draws one episode's values from the
+env's generator; the drawn values are returned flat (``record``) for ``info`` and
+``episodes.csv``. The named domains (``paper``, ``wide``) and the units of every key are in
+``conf/domain/``; the generalisation grid's conditions are domains too (degenerate ranges).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from wam.sim.humanoid import HumanoidParams
+from wam.sim.motion import Drift, MotionParams
+from wam.sim.scene import EpisodeCondition
+
+Range = tuple[float, float]
+BODY_KEYS = tuple(f.name for f in dataclasses.fields(HumanoidParams))
+RECORD_KEYS = ("offset_x", "offset_y", "phase", "dz", "yaw", "roll", "pitch", "amplitude",
+               "period", "drift_step", "drift_dx", "drift_dy", *(f"body_{k}" for k in BODY_KEYS))
+"""The per-episode values a randomised episode records (``info["domain"]``, ``episodes.csv``)."""
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Per-episode ranges (``None``: fixed at the env's value).
+
+    Attributes:
+        name: the domain's name (``paper``, ``wide``, or a grid condition's).
+        body: ranges of ``HumanoidParams`` fields (m, rad, kg); an empty dict keeps the body.
+        square: side of the placement square (m); ``None``: the scenario's.
+        offset: a fixed placement offset ``(x, y)`` from the square's centre (m), instead of a
+            uniform draw in the square (grid conditions such as "farther").
+        dz: shift of the shoulder height (m).
+        yaw: rotation about the vertical (rad).
+        roll, pitch: tilt of the person (rad), applied in every motion when either is set.
+        amplitude: half the peak-to-peak bob of the waves (m).
+        period: wave period (s).
+        drift_prob: probability that a current carries the person in an episode.
+        drift_distance: how far it carries them (m), in a uniformly random horizontal direction.
+        drift_duration: seconds over which the drift builds up.
+        drift_steps: first and last env step (0-based) after whose arm move the drift may come.
+    """
+
+    name: str = "paper"
+    body: dict[str, Range] = field(default_factory=dict)
+    square: float | None = None
+    offset: tuple[float, float] | None = None
+    dz: Range | None = None
+    yaw: Range | None = None
+    roll: Range | None = None
+    pitch: Range | None = None
+    amplitude: Range | None = None
+    period: Range | None = None
+    drift_prob: float = 0.0
+    drift_distance: Range = (0.0, 0.0)
+    drift_duration: float = 1.0
+    drift_steps: tuple[int, int] = (2, 6)
+
+    def validate(self, max_steps: int) -> None:
+        """Raise ``ValueError`` naming the first bad range and what is allowed."""
+        ranges: dict[str, Range | None] = {f"body.{k}": v for k, v in self.body.items()}
+        ranges.update(dz=self.dz, yaw=self.yaw, roll=self.roll, pitch=self.pitch,
+                      amplitude=self.amplitude, period=self.period,
+                      drift_distance=self.drift_distance)
+        for key, r in ranges.items():
+            if r is None:
+                continue
+            if len(r) != 2 or not all(math.isfinite(v) for v in r) or r[0] > r[1]:
+                raise ValueError(f"domain.{key}={list(r)!r} is not a range; allowed: "
+                                 f"[low, high] with finite low <= high")
+        for key in self.body:
+            if key not in BODY_KEYS:
+                raise ValueError(f"domain.body.{key} is not a body parameter; allowed: "
+                                 f"{', '.join(BODY_KEYS)}")
+        if self.square is not None and not 0.0 <= self.square <= 1.0:
+            raise ValueError(f"domain.square={self.square!r}; allowed: 0 <= square <= 1 (m)")
+        if self.amplitude is not None and not 0.0 <= self.amplitude[0] <= self.amplitude[1] <= 0.5:
+            raise ValueError(f"domain.amplitude={list(self.amplitude)!r}; allowed: within [0, 0.5] m")
+        if self.period is not None and not self.period[0] > 0.0:
+            raise ValueError(f"domain.period={list(self.period)!r}; allowed: periods > 0 s")
+        if not 0.0 <= self.drift_prob <= 1.0:
+            raise ValueError(f"domain.drift_prob={self.drift_prob!r}; allowed: 0 <= p <= 1")
+        if not self.drift_duration > 0.0:
+            raise ValueError(f"domain.drift_duration={self.drift_duration!r}; allowed: > 0 s")
+        lo, hi = self.drift_steps
+        if self.drift_prob > 0.0 and not 0 <= lo <= hi < max_steps:
+            raise ValueError(f"domain.drift_steps={[lo, hi]!r}; allowed: 0 <= first <= last < "
+                             f"env.max_steps = {max_steps}")
+
+    @property
+    def is_paper(self) -> bool:
+        """True when nothing beyond the paper's placement and phase is randomised."""
+        return self == Domain(name=self.name, square=self.square)
+
+
+@dataclass(frozen=True)
+class EpisodeDraw:
+    """One episode's drawn values: what the env applies and what it records."""
+
+    body: HumanoidParams
+    offset: np.ndarray
+    phase: float
+    condition: EpisodeCondition
+    drift: Drift | None
+    record: dict[str, float]
+
+
+def _uniform(rng: np.random.Generator, r: Range | None, default: float) -> float:
+    if r is None:
+        return default
+    return float(rng.uniform(r[0], r[1])) if r[1] > r[0] else float(r[0])
+
+
+def sample(domain: Domain, rng: np.random.Generator, body: HumanoidParams, square: float,
+           motion: MotionParams) -> EpisodeDraw:
+    """Draw one episode's body, placement, orientation, waves and drift.
+
+    The placement offset and the wave phase are drawn first, as in the paper's protocol, so the
+    ``paper`` domain consumes the generator exactly as the env always has.
+
+    Args:
+        domain: the ranges.
+        rng: the env's generator (``env.np_random``).
+        body: the env's fixed body (the values of parameters without a range).
+        square: the scenario's placement square (m), used when ``domain.square`` is ``None``.
+        motion: the env's motion (its values are kept where the domain has no range).
+
+    Returns:
+        The draw; ``record`` has every key of ``RECORD_KEYS``.
+    """
+    half = (square if domain.square is None else domain.square) / 2
+    offset = rng.uniform(-half, half, size=2)
+    phase = float(rng.uniform(0.0, 2 * np.pi))
+    if domain.offset is not None:
+        offset = np.asarray(domain.offset, dtype=float)
+    values = {k: _uniform(rng, domain.body.get(k), getattr(body, k)) for k in BODY_KEYS}
+    drawn_body = dataclasses.replace(body, **values) if domain.body else body
+    if domain.body:
+        drawn_body = _fit_torso(drawn_body)
+    dz = _uniform(rng, domain.dz, 0.0)
+    yaw = _uniform(rng, domain.yaw, 0.0)
+    tilted = domain.roll is not None or domain.pitch is not None
+    roll = _uniform(rng, domain.roll, 0.0)
+    pitch = _uniform(rng, domain.pitch, 0.0)
+    amplitude = _uniform(rng, domain.amplitude, motion.amplitude)
+    period = _uniform(rng, domain.period, motion.period)
+    episode_motion = None
+    if domain.amplitude is not None or domain.period is not None:
+        episode_motion = dataclasses.replace(motion, amplitude=amplitude, period=period)
+    drift = None
+    if domain.drift_prob > 0.0 and rng.uniform() < domain.drift_prob:
+        distance = _uniform(rng, domain.drift_distance, 0.0)
+        angle = float(rng.uniform(0.0, 2 * np.pi))
+        step = int(rng.integers(domain.drift_steps[0], domain.drift_steps[1] + 1))
+        drift = Drift(step, distance * math.cos(angle), distance * math.sin(angle),
+                      domain.drift_duration)
+    condition = EpisodeCondition(motion=episode_motion, dz=dz, yaw=yaw,
+                                 tilt=(roll, pitch) if tilted else None)
+    record: dict[str, float] = {
+        "offset_x": float(offset[0]), "offset_y": float(offset[1]), "phase": phase, "dz": dz,
+        "yaw": yaw, "roll": roll, "pitch": pitch, "amplitude": amplitude, "period": period,
+        "drift_step": float(drift.step) if drift else -1.0,
+        "drift_dx": drift.dx if drift else 0.0, "drift_dy": drift.dy if drift else 0.0,
+    }
+    record.update({f"body_{k}": float(getattr(drawn_body, k)) for k in BODY_KEYS})
+    return EpisodeDraw(drawn_body, offset, phase, condition, drift, record)
+
+
+def _fit_torso(body: HumanoidParams) -> HumanoidParams:
+    """Independent draws can give a torso wider than the shoulders allow; narrow it to the
+    limit ``HumanoidParams.validate`` enforces (shoulder width + 0.15 m)."""
+    limit = body.shoulder_width + 0.15
+    return body if body.torso_width <= limit else dataclasses.replace(body, torso_width=limit)
+
+
+def from_dict(values: dict[str, Any]) -> Domain:
+    """A ``Domain`` from a plain mapping (a config node): lists become tuples, ``None`` stays."""
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(Domain):
+        if f.name not in values:
+            continue
+        v = values[f.name]
+        if f.name == "body":
+            kwargs["body"] = {k: tuple(float(x) for x in r) for k, r in (v or {}).items()
+                              if r is not None}
+        elif isinstance(v, list | tuple):
+            kwargs[f.name] = tuple(v)
+        else:
+            kwargs[f.name] = v
+    unknown = set(values) - {f.name for f in dataclasses.fields(Domain)}
+    if unknown:
+        raise ValueError(f"domain.{sorted(unknown)[0]} is not a domain key; allowed: "
+                         f"{', '.join(f.name for f in dataclasses.fields(Domain))}")
+    return Domain(**kwargs)

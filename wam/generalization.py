@@ -1,0 +1,154 @@
+"""The generalisation protocol: a grid of conditions, closed loop and two open-loop controls.
+
+Each condition of the grid (``conf/generalization/default.yaml``) is the paper's test protocol
+with some keys of a training domain changed (``wam.envs.domain.Domain``). For each condition:
+
+* ``closed``: ``episodes`` deterministic episodes with the policy's own observations;
+* ``open``: the first ``control_episodes`` of them again, the episode's first observation fed at
+  every step;
+* ``shuffled``: the same episodes, fed the observations of another closed-loop episode of the
+  condition, step by step (``wam.agents.rollout``).
+
+closed − open is what the policy gains from perceiving what happens during the episode;
+closed − shuffled what it gains from perceiving anything at all. Beside each condition the
+scripted reference hold's final Γ on a still body at the placement's centre (``reachable``)
+shows whether a good hold exists there at all, so an unreachable condition is visible as such.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig, OmegaConf
+from sb3_contrib import RecurrentPPO
+
+from wam.agents.factory import env_kwargs, make_vec_env
+from wam.agents.rollout import EpisodeRecord, run_episodes
+from wam.envs.domain import Domain, from_dict
+from wam.envs.holding import HoldingEnv
+from wam.envs.scripted import scripted_policy
+from wam.sim.humanoid import make_params
+from wam.sim.motion import MotionParams
+
+GRID_SEED = 5_000_000
+KINDS = ("training", "interpolation", "extrapolation")
+COLUMNS = ["condition", "kind", "feed", "episode", "final_linking", "success"]
+REACHABLE_COLUMNS = ["condition", "kind", "scripted_linking"]
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One grid condition: its name, ``interpolation``/``extrapolation`` and its domain."""
+
+    name: str
+    kind: str
+    domain: Domain
+
+
+def load_grid(node: DictConfig | dict[str, Any]) -> dict[str, Condition]:
+    """The conditions of a grid config (``conditions: {name: {kind, **domain keys}}``).
+
+    Raises:
+        ValueError: naming a condition with an unknown kind or a bad domain key/range.
+    """
+    values = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+    assert isinstance(values, dict)
+    grid: dict[str, Condition] = {}
+    for name, spec in values.items():
+        spec = dict(spec)
+        kind = spec.pop("kind", None)
+        if kind not in KINDS:
+            raise ValueError(f"generalization.conditions.{name}.kind={kind!r}; allowed: "
+                             f"{', '.join(KINDS)}")
+        try:
+            domain = from_dict({"name": str(name), **spec})
+            domain.validate(10)
+        except ValueError as err:
+            raise ValueError(f"generalization.conditions.{name}: {err}") from None
+        grid[str(name)] = Condition(str(name), kind, domain)
+    return grid
+
+
+def condition_kwargs(cfg: DictConfig, condition: Condition) -> dict[str, Any]:
+    """The env of a condition: the run's env settings, the paper's test body and waves, no
+    perception noise, and the condition's domain."""
+    return env_kwargs(cfg, body=make_params("standard"), motion=MotionParams(name="waves"),
+                      noise_sigma=0.0, domain=condition.domain)
+
+
+def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, seed: int, n: int,
+              feed: str = "closed",
+              replay: list[list[dict[str, np.ndarray]]] | None = None) -> list[EpisodeRecord]:
+    venv = make_vec_env(kwargs, min(n_envs, n), seed, "subproc" if n_envs > 1 else "dummy")
+    try:
+        return run_episodes(model, venv, seed, n, feed, replay)
+    finally:
+        venv.close()
+
+
+def generalization_protocol(cfg: DictConfig, model: RecurrentPPO,
+                            grid: dict[str, Condition], episodes: int, control_episodes: int,
+                            n_envs: int, controls: bool = True) -> pd.DataFrame:
+    """Rows ``COLUMNS``: every condition closed loop and, with ``controls``, open and shuffled
+    on the first ``control_episodes`` seeds of the closed-loop episodes."""
+    rows: list[dict[str, Any]] = []
+    for c, condition in enumerate(grid.values()):
+        kwargs = condition_kwargs(cfg, condition)
+        seed = GRID_SEED + 10_000 * c
+        closed = _episodes(model, kwargs, n_envs, seed, episodes)
+        runs = {"closed": closed}
+        if controls and control_episodes > 0:
+            m = min(control_episodes, episodes)
+            replay = [r.observations for r in closed[:m]]
+            runs["open"] = _episodes(model, kwargs, n_envs, seed, m, "open")
+            runs["shuffled"] = _episodes(model, kwargs, n_envs, seed, m, "shuffled", replay)
+        for feed, records in runs.items():
+            rows += [{"condition": condition.name, "kind": condition.kind, "feed": feed,
+                      "episode": k, "final_linking": r.linking[-1], "success": int(r.success)}
+                     for k, r in enumerate(records)]
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def reachable(cfg: DictConfig, grid: dict[str, Condition]) -> pd.DataFrame:
+    """Rows ``REACHABLE_COLUMNS``: the scripted reference hold's final Γ per condition, on a
+    still body at the square's centre (or the condition's fixed offset), without drift."""
+    rows = []
+    for condition in grid.values():
+        domain = dataclasses.replace(condition.domain, drift_prob=0.0, amplitude=None,
+                                     period=None)
+        kwargs = dict(condition_kwargs(cfg, condition), domain=domain,
+                      motion=MotionParams(name="still"))
+        env = HoldingEnv(**kwargs)
+        script = scripted_policy(env.scenario, env.action_scale, env.start_qpos)
+        offset = list(domain.offset) if domain.offset is not None else [0.0, 0.0]
+        env.reset(seed=GRID_SEED, options={"offset": offset})
+        info: dict[str, Any] = {}
+        for _ in range(env.max_steps):
+            _, _, _, _, info = env.step(script(env.scene.arm_qpos()))
+        env.close()
+        rows.append({"condition": condition.name, "kind": condition.kind,
+                     "scripted_linking": float(info["linking"])})
+    return pd.DataFrame(rows, columns=REACHABLE_COLUMNS)
+
+
+def summarise(frame: pd.DataFrame) -> pd.DataFrame:
+    """Per condition: success (%) and mean final Γ per feed, and the gaps closed − open and
+    closed − shuffled in success points (on the control episodes' seeds)."""
+    out = []
+    for (condition, kind), g in frame.groupby(["condition", "kind"], sort=False):
+        row: dict[str, Any] = {"condition": condition, "kind": kind}
+        for feed, h in g.groupby("feed"):
+            row[f"success_{feed}"] = 100.0 * h["success"].mean()
+            row[f"linking_{feed}"] = h["final_linking"].mean()
+        closed = g[g["feed"] == "closed"]
+        for feed in ("open", "shuffled"):
+            ctrl = g[g["feed"] == feed]
+            if len(ctrl):
+                same = closed[closed["episode"].isin(ctrl["episode"])]
+                row[f"gap_{feed}"] = 100.0 * (same["success"].mean() - ctrl["success"].mean())
+        out.append(row)
+    return pd.DataFrame(out)
