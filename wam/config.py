@@ -152,11 +152,15 @@ class AlgoConf:
     lr_schedule: str = "linear"
     obs_norm: str = "none"
     critic: str = "shared"
+    memory: str = "lstm"
 
 
 OBS_NORMS = ("none", "data")
 """``none``: raw observations (the paper); ``data``: each observation entry standardised with a
 mean and scale measured before training (``wam.agents.normalise``), stored in the policy."""
+MEMORIES = ("lstm", "none")
+"""``lstm``: the paper's recurrent policy; ``none``: the same layers run from a zero LSTM state
+at every step, a feed-forward policy on the current observation (a diagnosis baseline)."""
 CRITICS = ("shared", "separate")
 """``shared``: one LSTM for actor and critic, the value head on its detached output (the
 paper's network); ``separate``: the critic has its own LSTM and trains it."""
@@ -231,7 +235,8 @@ def domain_of(cfg: DictConfig) -> Domain:
 
 
 ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant",
-              "algo.obs_norm": "none", "algo.critic": "shared", "domain.name": "paper"}
+              "algo.obs_norm": "none", "algo.critic": "shared", "algo.memory": "lstm",
+              "domain.name": "paper"}
 """Keys added to the schema after runs were first made, with the value those older runs used
 implicitly (which need not be today's default)."""
 
@@ -291,6 +296,7 @@ def validate(cfg: DictConfig) -> DictConfig:
            ", ".join(LR_SCHEDULES))
     _check(a.obs_norm in OBS_NORMS, "algo.obs_norm", a.obs_norm, ", ".join(OBS_NORMS))
     _check(a.critic in CRITICS, "algo.critic", a.critic, ", ".join(CRITICS))
+    _check(a.memory in MEMORIES, "algo.memory", a.memory, ", ".join(MEMORIES))
     body_params(cfg)
     domain_of(cfg)
     cfg = cfg.copy()

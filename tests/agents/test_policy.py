@@ -421,3 +421,23 @@ def test_separate_critic_trains_its_own_lstm() -> None:
     model.learn(total_timesteps=80)
     after = model.policy.lstm_critic.state_dict()
     assert any(not th.equal(before[k], after[k]) for k in before)
+
+
+def test_memoryless_policy_ignores_the_past() -> None:
+    """``memory=False``: the action at a step depends on that step's observation only; the
+    same policy with memory gives another action when the past differs."""
+    space = obs_space("wl", "upright")
+    ff = make_policy("wl", memory=False)
+    rnn = make_policy("wl")
+    a, b = random_obs(space, 1, seed=1), random_obs(space, 1, seed=2)
+    now = random_obs(space, 1, seed=3)
+    np_obs = {k: v.numpy() for k, v in now.items()}
+    for policy, same in ((ff, True), (rnn, False)):
+        results = []
+        for past in (a, b):
+            _, state = policy.predict({k: v.numpy() for k, v in past.items()},
+                                      episode_start=np.ones(1), deterministic=True)
+            act, _ = policy.predict(np_obs, state=state, episode_start=np.zeros(1),
+                                    deterministic=True)
+            results.append(act)
+        assert np.array_equal(results[0], results[1]) == same

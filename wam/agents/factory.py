@@ -62,6 +62,8 @@ def policy_kwargs(cfg: DictConfig) -> dict[str, Any]:
         kwargs["features_extractor_kwargs"] = {"normalize": True}
     if a.critic == "separate":
         kwargs.update(shared_lstm=False, enable_critic_lstm=True)
+    if a.memory == "none":
+        kwargs["memory"] = False
     return kwargs
 
 

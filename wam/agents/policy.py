@@ -166,6 +166,8 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
     :param net_arch: hidden layers between the LSTM and the heads; empty (the paper's network) by
         default.
     :param lstm_hidden_size: LSTM width ``h``.
+    :param memory: ``False`` runs the LSTM cell from a zero state at every step: the
+        feed-forward baseline on the current observation (``algo.memory=none``).
     All other parameters are those of :class:`RecurrentActorCriticPolicy`; ``use_sde`` must be
     False and ``log_std_init`` is ignored (kept for SB3's save/load plumbing).
     """
@@ -196,6 +198,7 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
         lstm_kwargs: dict[str, Any] | None = None,
         initial_std: float = math.exp(-1),
         std_floor: float = 1e-3,
+        memory: bool = True,
     ) -> None:
         if use_sde:
             raise ValueError("TopologyLstmPolicy has its own state-dependent std; use_sde=False")
@@ -206,6 +209,7 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
         # Read by _build(), which the parent constructor calls.
         self.initial_std = float(initial_std)
         self.std_floor = float(std_floor)
+        self.memory = bool(memory)
         super().__init__(
             observation_space,
             action_space,
@@ -230,6 +234,8 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
             enable_critic_lstm,
             lstm_kwargs,
         )
+        if not self.memory:
+            self._build_lstm_free()
 
     def _build(self, lr_schedule: Schedule) -> None:
         """Create the heads (value, Tanh mean, Softplus std) and the optimizer.
@@ -334,6 +340,25 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
         lstm_output = th.flatten(lstm_output.transpose(0, 1), start_dim=0, end_dim=1)
         return lstm_output, new_states
 
+    def _build_lstm_free(self) -> None:
+        """``memory=False``: every step runs the LSTM cell from a zero state (the feed-forward
+        baseline: same layers and parameters, no recurrence)."""
+        self._process_sequence = self._feed_forward  # type: ignore[method-assign]
+
+    @staticmethod
+    def _feed_forward(
+        features: th.Tensor,
+        lstm_states: tuple[th.Tensor, th.Tensor],
+        episode_starts: th.Tensor,
+        lstm: nn.LSTM,
+    ) -> tuple[th.Tensor, tuple[th.Tensor, th.Tensor]]:
+        """Each of the ``N`` rows of ``features`` as its own length-1 sequence from a zero state;
+        returns ``(N, h)`` and zero states of ``lstm_states``' shape (nothing is remembered)."""
+        n = features.shape[0]
+        zeros = th.zeros((lstm.num_layers, n, lstm.hidden_size), device=features.device)
+        output, _ = lstm(features.unsqueeze(0), (zeros, zeros))
+        return output.squeeze(0), (th.zeros_like(lstm_states[0]), th.zeros_like(lstm_states[1]))
+
     def _get_constructor_parameters(self) -> dict[str, Any]:
         """Constructor kwargs for ``policy.save``/``load`` (adds the LSTM and std-head ones)."""
         data = super()._get_constructor_parameters()
@@ -346,6 +371,7 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
                 lstm_kwargs=self.lstm_kwargs,
                 initial_std=self.initial_std,
                 std_floor=self.std_floor,
+                memory=self.memory,
                 share_features_extractor=self.share_features_extractor,
             )
         )
