@@ -15,21 +15,24 @@ call used the whole time budget (2 s). The split wraps the env's own methods wit
 closures on the instance, so ``step`` runs its normal code path. Goal: median step <= 4 ms.
 Prints figures only.
 
-Run: ``/work/venv/bin/python benchmarks/bench_env.py [--steps N] [--seed S]``
+Run: ``python benchmarks/bench_env.py [--steps N] [--seed S]``; ``run(iterations=N)`` is the
+same without the command line (tests call it with one step).
 """
 
 from __future__ import annotations
 
 import os
 
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
+if __name__ == "__main__":  # single-threaded libraries, set before they load (not on import)
+    for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                 "NUMBA_NUM_THREADS"):
+        os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402
 from collections import defaultdict  # noqa: E402
-from collections.abc import Callable  # noqa: E402
+from collections.abc import Callable, Sequence  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -105,10 +108,10 @@ def instrument(env: HoldingEnv, timer: StepTimer) -> None:
     class TimedRepresentation(Representation):
         """A representation whose ``laplacian`` reports its wall time."""
 
-        def laplacian(self) -> np.ndarray:
+        def laplacian(self, edges: np.ndarray | None = None) -> np.ndarray:
             start = time.perf_counter()
             try:
-                return super().laplacian()
+                return super().laplacian(edges)
             finally:
                 timer.add("laplacian", time.perf_counter() - start)
 
@@ -124,8 +127,8 @@ def instrument(env: HoldingEnv, timer: StepTimer) -> None:
     env.build = timed_build
 
 
-def run(env: HoldingEnv, actions: np.ndarray, seed: int,
-        timer: StepTimer | None = None) -> list[float]:
+def play(env: HoldingEnv, actions: np.ndarray, seed: int,
+         timer: StepTimer | None = None) -> list[float]:
     """Play ``actions`` (after a warm-up), resetting at episode ends; returns step times (s)."""
     env.reset(seed=seed)
     warm = np.random.default_rng(seed + 1).uniform(-1.0, 1.0, (WARMUP_STEPS, 14))
@@ -159,11 +162,11 @@ def ms(seconds: float) -> str:
 def bench(scenario: str, steps: int, seed: int) -> None:
     """Benchmark one scenario (``wl`` observations) and print its figures."""
     actions = np.random.default_rng(seed).uniform(-1.0, 1.0, (steps, 14))
-    plain = run(HoldingEnv(scenario=scenario, obs="wl"), actions, seed)
+    plain = play(HoldingEnv(scenario=scenario, obs="wl"), actions, seed)
     env = HoldingEnv(scenario=scenario, obs="wl")
     timer = StepTimer()
     instrument(env, timer)
-    run(env, actions, seed, timer)
+    play(env, actions, seed, timer)
 
     median = statistics.median(plain)
     p90 = float(np.percentile(plain, 90))
@@ -197,20 +200,31 @@ def bench(scenario: str, steps: int, seed: int) -> None:
     print(f"  physics per substep {1e6 * per_substep:.1f} us")
 
 
-def main() -> None:
+def run(iterations: int = 600, seed: int = 0) -> None:
+    """Benchmark both scenarios and print their figures.
+
+    Args:
+        iterations: timed random-action steps per scenario.
+        seed: seed of the actions and of the env resets.
+    """
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"bench_env: {iterations} random-action steps per scenario, seed {seed},"
+          f" 1-min load average {load:.1f}")
+    for scenario in ("upright", "horizontal"):
+        bench(scenario, iterations, seed)
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """The command line: pin one core, then ``run`` with ``--steps`` (>= 500) and ``--seed``."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--steps", type=int, default=600, help="timed steps per scenario")
     parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     if args.steps < 500:
         parser.error("--steps must be >= 500")
     core = pin_one_core()
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"bench_env: one core ({'cpu ' + str(core) if core is not None else 'not pinned'}),"
-          f" {args.steps} random-action steps per scenario, seed {args.seed},"
-          f" 1-min load average {load:.1f}")
-    for scenario in ("upright", "horizontal"):
-        bench(scenario, args.steps, args.seed)
+    print(f"bench_env: one core ({'cpu ' + str(core) if core is not None else 'not pinned'})")
+    run(args.steps, args.seed)
 
 
 if __name__ == "__main__":

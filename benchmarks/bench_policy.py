@@ -5,7 +5,8 @@ unrolls the LSTM step by step in Python whenever an episode start is in the batc
 10-step episodes) on a dummy env with the upright ``wl`` shapes. Also checks that both variants
 end with the same parameters for the same seed. Prints timings only.
 
-Run: ``/work/venv/bin/python benchmarks/bench_policy.py [--updates N]``
+Run: ``python benchmarks/bench_policy.py [--updates N]``; ``run(iterations=N)`` is the same
+without the command line (tests call it with one update).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -100,18 +101,18 @@ def time_updates(
     return times, model.policy.state_dict()
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--updates", type=int, default=6, help="train() calls per measurement")
-    args = parser.parse_args()
-    th.set_num_threads(1)
+def run(iterations: int = 6) -> None:
+    """Time both ``_process_sequence`` variants in three PPO settings and print the figures.
 
+    Args:
+        iterations: ``train()`` calls per measurement (the first is warm-up when there are more).
+    """
     settings = [
         (8, 20, 80, 4),
         (8, 10, 80, 4),
         (8, 20, 80, 10),
     ]
-    print(f"torch {th.__version__}, threads={th.get_num_threads()}, updates={args.updates}")
+    print(f"torch {th.__version__}, threads={th.get_num_threads()}, updates={iterations}")
     print(
         f"{'n_envs':>6} {'n_steps':>7} {'batch':>5} {'epochs':>6} | "
         f"{'stock ms/train':>14} {'ours ms/train':>13} {'speed-up':>8} | max|param diff|"
@@ -119,7 +120,7 @@ def main() -> None:
     for n_envs, n_steps, batch_size, n_epochs in settings:
         results = {}
         for name, cls in (("stock", StockSequencePolicy), ("ours", TopologyLstmPolicy)):
-            times, params = time_updates(cls, n_envs, n_steps, batch_size, n_epochs, args.updates)
+            times, params = time_updates(cls, n_envs, n_steps, batch_size, n_epochs, iterations)
             # The first update includes warm-up (allocations, lazy init); report the median.
             results[name] = (statistics.median(times[1:] or times), params)
         stock_t, stock_p = results["stock"]
@@ -129,6 +130,15 @@ def main() -> None:
             f"{n_envs:>6} {n_steps:>7} {batch_size:>5} {n_epochs:>6} | "
             f"{1e3 * stock_t:>14.1f} {1e3 * ours_t:>13.1f} {stock_t / ours_t:>7.2f}x | {diff:.2e}"
         )
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """The command line: one torch thread, then ``run`` with ``--updates``."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--updates", type=int, default=6, help="train() calls per measurement")
+    args = parser.parse_args(argv)
+    th.set_num_threads(1)
+    run(args.updates)
 
 
 if __name__ == "__main__":

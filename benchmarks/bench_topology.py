@@ -5,7 +5,8 @@
 * ``laplacian_coordinates`` of 38 points (16 generic robot points + 22 humanoid points in one
   vertical plane), including the Delaunay step, and its parts.
 
-Run: ``/work/venv/bin/python benchmarks/bench_topology.py [--repeats N]``
+Run: ``python benchmarks/bench_topology.py [--repeats N]``; ``run(iterations=N)`` is the same
+without the command line (tests call it with one block).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from scipy.spatial import Delaunay
@@ -36,10 +37,12 @@ def timings_us(fn: Callable[[], object], repeats: int, inner: int) -> tuple[floa
     return statistics.median(blocks) * 1e6, min(blocks) * 1e6
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=60, help="timed blocks per case")
-    args = parser.parse_args()
+def run(iterations: int = 60) -> None:
+    """Time each case and print its median and minimum.
+
+    Args:
+        iterations: timed blocks per case.
+    """
     rng = np.random.default_rng(0)
     p = rng.normal(size=(21, 3))
     q = rng.normal(size=(15, 3)) + [0.5, 0.0, 0.0]
@@ -71,11 +74,18 @@ def main() -> None:
          100),
     ]
     width = max(len(name) for name, _, _ in cases)
-    print(f"{args.repeats} timed blocks per case (goals: writhe <= 30 us, laplacian <= 250 us)")
+    print(f"{iterations} timed blocks per case (goals: writhe <= 30 us, laplacian <= 250 us)")
     print(f"{'case':<{width}}  {'median':>9}  {'min':>9}")
     for name, fn, inner in cases:
-        median, best = timings_us(fn, args.repeats, inner)
+        median, best = timings_us(fn, iterations, inner)
         print(f"{name:<{width}}  {median:9.1f}  {best:9.1f}  us")
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """The command line: ``run`` with ``--repeats``."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=60, help="timed blocks per case")
+    run(parser.parse_args(argv).repeats)
 
 
 if __name__ == "__main__":
