@@ -47,6 +47,13 @@ def lint(session: nox.Session) -> None:
 
 
 @nox.session
+def typecheck(session: nox.Session) -> None:
+    """Static types with mypy on ``wam/`` (settings in pyproject.toml's ``[tool.mypy]``)."""
+    _install(session)
+    session.run("mypy", *session.posargs)
+
+
+@nox.session
 def bench(session: nox.Session) -> None:
     """Speed figures (printed, never asserted): topology (numpy and numba), env step, policy."""
     _install(session)

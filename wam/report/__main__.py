@@ -17,7 +17,7 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .collect import collect
 from .tables import OBS_ORDER, parse_seeds
@@ -120,7 +120,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"no complete runs under {where}: run `{RUN_FIRST}` (or `nox -s reproduce`) first"
         )
 
-    meta = {
+    meta: dict[str, Any] = {
         "command": shlex.join(["python", "-m", "wam.report", *argv]),
         "git_commit": _git_commit(),
         "machine": f"{platform.node()} ({platform.platform()}, {os.cpu_count()} CPUs)",

@@ -11,11 +11,13 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import matplotlib
 import matplotlib.image as mpimg
 import numpy as np
 import pandas as pd
+from matplotlib.artist import Artist
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -32,12 +34,15 @@ from .tables import (
     reward_curves,
 )
 
+if TYPE_CHECKING:
+    from matplotlib.typing import RcKeyType
+
 COLUMN_WIDTH_IN = 3.5
 PAGE_WIDTH_IN = 7.16
 OBS_COLORS = {"wl": "#0072BD", "w": "#D95319", "pos": "#77AC30"}
 # Colours of the paper's Fig. 8 (mycolor4, 3, 2, 1 for sigma = 0, 0.1, 0.2, 0.3).
 SIGMA_COLORS = {0.0: "#0072BD", 0.1: "#77AC30", 0.2: "#FFA700", 0.3: "#A2142F"}
-STYLE = {
+STYLE: dict[RcKeyType, Any] = {
     "font.size": 7,
     "axes.titlesize": 7,
     "axes.labelsize": 7,
@@ -173,7 +178,7 @@ def fig8_noise(noise: pd.DataFrame, paper: PaperReference) -> Figure:
         ax1.set_ylabel(f"{GAMMA}")
         ax2.tick_params(labelleft=True)
         sigmas = sorted(set(ours) | set(theirs))
-        handles = [
+        handles: list[Artist] = [
             Line2D([], [], color=_sigma_color(s, i), marker="o", ms=1.8)
             for i, s in enumerate(sigmas)
         ]

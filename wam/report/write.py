@@ -706,7 +706,7 @@ def write_report(
         builders["fig8_noise.png"] = lambda: fig8_noise(collection.noise, paper)
     if matrices is not None:
         builders["fig4_heatmaps.png"] = lambda: fig4_heatmaps(matrices)
-    if holds:
+    if holds and eval_dir is not None:
         builders["fig7_holds.png"] = lambda: fig7_holds(holds, eval_dir)
     payload: dict[str, bytes] = {name: _png(build()) for name, build in builders.items()}
 
