@@ -14,7 +14,7 @@ def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path) -> lis
     calls: list[list[str]] = []
     monkeypatch.setattr(reproduce, "_run", lambda stage, args, timings: calls.append(args))
     monkeypatch.setattr(reproduce, "publish", lambda runs, dest: None)
-    monkeypatch.setattr(reproduce, "write_json", lambda path, data: None)
+    monkeypatch.setattr(reproduce, "atomic_write_json", lambda path, data: None)
     reproduce.chain(preset, tmp_path / "runs", tmp_path / "out")
     return calls
 
@@ -85,7 +85,7 @@ def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatc
     monkeypatch.setattr(reproduce, "git_commit", lambda: next(commits))
     monkeypatch.setattr(reproduce, "_run", lambda stage, args, timings: None)
     monkeypatch.setattr(reproduce, "publish", lambda runs, dest: None)
-    monkeypatch.setattr(reproduce, "write_json",
+    monkeypatch.setattr(reproduce, "atomic_write_json",
                         lambda path, data: written.setdefault(path.name, data))
     reproduce.chain("full", tmp_path / "runs", tmp_path / "out")
     assert "at abc1234 on" in written["reproduction.json"]["note"]

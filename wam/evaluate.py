@@ -31,7 +31,8 @@ from wam.agents.factory import env_kwargs, make_vec_env
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
 from wam.config import load_run_config
 from wam.envs.holding import HoldingEnv
-from wam.provenance import git_commit, machine, write_atomic, write_json
+from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
+from wam.provenance import git_commit, machine
 from wam.sim.motion import MotionParams
 
 PROTOCOLS = ("success", "floating", "noise", "pictures")
@@ -112,10 +113,7 @@ def pictures(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
         if image is not None:
             buf = io.BytesIO()
             plt.imsave(buf, image, format="png")
-            (out / "holds").mkdir(parents=True, exist_ok=True)
-            tmp = out / "holds" / f".{condition}.png.tmp"
-            tmp.write_bytes(buf.getvalue())
-            tmp.replace(out / "holds" / f"{condition}.png")
+            atomic_write_bytes(out / "holds" / f"{condition}.png", buf.getvalue())
             holds[condition] = {"linking": float(info["linking"]),
                                 "image": f"holds/{condition}.png"}
         if condition == next(iter(conditions)) and cfg.obs.name == "wl":
@@ -123,9 +121,7 @@ def pictures(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
             np.savez(buf, writhe_first=first["writhe"], writhe_final=obs["writhe"],
                      laplacian_first=first["laplacian"], laplacian_final=obs["laplacian"],
                      linking_first=first_linking, linking_final=info["linking"])
-            tmp = out / ".matrices.npz.tmp"
-            tmp.write_bytes(buf.getvalue())
-            tmp.replace(out / "matrices.npz")
+            atomic_write_bytes(out / "matrices.npz", buf.getvalue())
         env.close()
     return holds
 
@@ -160,8 +156,8 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
         shown = dict(conditions)
         if cfg.scenario.name == "upright":
             shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
-        write_json(out / "holds.json", pictures(cfg, model, shown, out))
-    write_json(out / "meta.json", {
+        atomic_write_json(out / "holds.json", pictures(cfg, model, shown, out))
+    atomic_write_json(out / "meta.json", {
         "command": " ".join(["python -m wam.evaluate", *sys.argv[1:]]),
         "protocols": protocols, "batches": ecfg.batches, "episodes": ecfg.episodes,
         "git_commit": git_commit(), "machine": machine(),
@@ -171,7 +167,7 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
 
 
 def _write_csv(path: Path, frame: pd.DataFrame) -> None:
-    write_atomic(path, frame.to_csv(index=False))
+    atomic_write_text(path, frame.to_csv(index=False))
 
 
 @hydra.main(config_path="../conf", config_name="evaluate", version_base="1.3")

@@ -1,15 +1,12 @@
-"""Where a result came from: git commit, machine, package versions; atomic file writes."""
+"""Where a result came from: git commit, machine, package versions (files: ``wam.files``)."""
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import subprocess
-import tempfile
 from importlib import metadata
 from pathlib import Path
-from typing import Any
 
 PACKAGES = ("wam", "numpy", "scipy", "mujoco", "gymnasium", "stable-baselines3", "sb3-contrib",
             "torch", "hydra-core", "pandas", "matplotlib")
@@ -43,18 +40,3 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[name] = "not installed"
     return out
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
-
-
-def write_json(path: Path, data: Any) -> None:
-    """Atomically write ``data`` as indented JSON."""
-    write_atomic(path, json.dumps(data, indent=2, default=float) + "\n")

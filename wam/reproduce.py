@@ -22,7 +22,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from wam.provenance import git_commit, machine, write_json
+from wam.files import atomic_write_json
+from wam.provenance import git_commit, machine
 
 ROOT = Path(__file__).resolve().parent.parent
 REPORTS = ROOT / "reports"
@@ -99,7 +100,7 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
     if preset == "full":
         publish(runs, PUBLISHED)
         report_runs = PUBLISHED
-        write_json(out / "reproduction.json", {
+        atomic_write_json(out / "reproduction.json", {
             "stages": timings, "note": f"`python -m wam.reproduce` at {commit} on "
             f"{machine()}; stage wall times before the report stage."})
     _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)

@@ -36,10 +36,11 @@ from omegaconf import DictConfig
 
 from wam.agents.rollout import deterministic_episode
 from wam.envs.holding import HoldingEnv
-from wam.provenance import write_atomic
+from wam.files import atomic_write_bytes, atomic_write_text
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
 from wam.sim.transport import (
+    CSV_COLUMNS,
     LIFT_SELF_SUPPORT,
     LIFT_SQUEEZE,
     TASKS,
@@ -57,10 +58,7 @@ from wam.sim.transport import (
 if TYPE_CHECKING:
     from sb3_contrib import RecurrentPPO
 
-COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
-           "humanoid_displacement", "ratio", "held", "self_support")
-"""CSV columns; ``self_support`` is the lift's ``lift_self_support`` (empty for drag), so rows
-of a lift say what load the arms carried."""
+COLUMNS = CSV_COLUMNS  # the CSV written here; defined beside the transport tasks
 LEGACY_COLUMNS = COLUMNS[:-1]
 TRANSPORT_SEED = 5_000_000
 FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
@@ -192,12 +190,6 @@ def _png_bytes(fig: Any) -> bytes:
     return buf.getvalue()
 
 
-def _write_bytes(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_bytes(data)
-    tmp.replace(path)
-
-
 def plot_traces(traces: dict[str, TransportTrace], task: str, path: Path) -> None:
     """Robot and humanoid displacement over time, first episode of each body."""
     import matplotlib
@@ -218,7 +210,7 @@ def plot_traces(traces: dict[str, TransportTrace], task: str, path: Path) -> Non
     ax.set_title(f"transport: {task}, first episode per body")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    _write_bytes(path, _png_bytes(fig))
+    atomic_write_bytes(path, _png_bytes(fig))
     plt.close(fig)
 
 
@@ -236,7 +228,7 @@ def stitch_frames(frames: list[tuple[float, np.ndarray]], title: str, path: Path
         ax.axis("off")
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    _write_bytes(path, _png_bytes(fig))
+    atomic_write_bytes(path, _png_bytes(fig))
     plt.close(fig)
 
 
@@ -272,7 +264,7 @@ def write_csv(path: Path, frame: pd.DataFrame) -> None:
             keep = [key not in new and not (lift and key == ("lift", None))
                     for key in _load_keys(old)]
             frame = pd.concat([old[np.array(keep, dtype=bool)], frame], ignore_index=True)
-    write_atomic(path, frame.to_csv(index=False))
+    atomic_write_text(path, frame.to_csv(index=False))
 
 
 def transport_run(run_dir: Path, tcfg: DictConfig) -> pd.DataFrame:

@@ -12,12 +12,13 @@ import json
 import os
 import platform
 import shlex
-import subprocess
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
+
+from wam.provenance import git_commit
 
 from .collect import collect
 from .tables import OBS_ORDER, parse_seeds
@@ -53,21 +54,6 @@ def _parser() -> _Parser:
     p.add_argument("--body", default="standard", help="training body compared (standard)")
     p.add_argument("--sigma", default="0.0", help="training noise sigma compared (0.0)")
     return p
-
-
-def _git_commit() -> str:
-    """Commit of the source tree the report code runs from (read-only git query)."""
-    try:
-        res = subprocess.run(
-            ["git", "-C", str(Path(__file__).resolve().parent), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-            check=False,
-        )
-    except (OSError, subprocess.SubprocessError):
-        return "n/a"
-    return res.stdout.strip() if res.returncode == 0 and res.stdout.strip() else "n/a"
 
 
 def _fail(message: str) -> int:
@@ -122,7 +108,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     meta: dict[str, Any] = {
         "command": shlex.join(["python", "-m", "wam.report", *argv]),
-        "git_commit": _git_commit(),
+        "git_commit": git_commit(),
         "machine": f"{platform.node()} ({platform.platform()}, {os.cpu_count()} CPUs)",
         "generated_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
     }
