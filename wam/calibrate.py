@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import io
-import os
 from pathlib import Path
 from typing import Any
 
@@ -20,11 +19,12 @@ import numpy as np
 
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import scripted_policy
-from wam.provenance import git_commit, machine, write_json
+from wam.files import atomic_write_bytes, atomic_write_json
+from wam.provenance import git_commit, machine
+from wam.sim.humanoid import PRESETS
+from wam.sim.scene import SCENARIOS
 
-BODIES = ("standard", "slim", "stout")
 POLICIES = ("scripted", "zero", "random")
-SCENARIOS = ("upright", "horizontal")
 LINKING_SYMBOL = {"upright": "Γ_U", "horizontal": "Γ_H"}
 
 
@@ -49,7 +49,7 @@ def calibrate(wave_episodes: int = 8, scenario: str = "upright") -> dict[str, An
     ``scenario`` (deterministic: fixed seeds)."""
     rng = np.random.default_rng(0)
     out: dict[str, Any] = {}
-    for body in BODIES:
+    for body in PRESETS:
         for motion in ("still", "waves"):
             env = HoldingEnv(scenario=scenario, body=body, motion=motion)
             n = wave_episodes if motion == "waves" else 1
@@ -72,9 +72,9 @@ def holds_figure() -> bytes:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(SCENARIOS), len(BODIES), figsize=(7.2, 5.2), dpi=200)
+    fig, axes = plt.subplots(len(SCENARIOS), len(PRESETS), figsize=(7.2, 5.2), dpi=200)
     for row, scenario in zip(axes, SCENARIOS, strict=True):
-        for ax, body in zip(row, BODIES, strict=True):
+        for ax, body in zip(row, PRESETS, strict=True):
             env = HoldingEnv(scenario=scenario, body=body, motion="still",
                              render_mode="rgb_array")
             info = episode(env, "scripted", 0, np.random.default_rng(0))
@@ -97,17 +97,16 @@ def main() -> None:
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     results = {scenario: calibrate(scenario=scenario) for scenario in SCENARIOS}
-    write_json(args.out / "calibration.json", {"results": results["upright"],
-                                               "horizontal": results["horizontal"],
-                                               "git_commit": git_commit(), "machine": machine()})
+    atomic_write_json(args.out / "calibration.json", {"results": results["upright"],
+                                                      "horizontal": results["horizontal"],
+                                                      "git_commit": git_commit(),
+                                                      "machine": machine()})
     try:
         png = holds_figure()
     except Exception as err:  # no OpenGL: the numbers are still written
         print(f"warning: no picture: {err}")
     else:
-        tmp = args.out / ".calibration_holds.png.tmp"
-        tmp.write_bytes(png)
-        os.replace(tmp, args.out / "calibration_holds.png")
+        atomic_write_bytes(args.out / "calibration_holds.png", png)
     for scenario, table in results.items():
         for key, value in table.items():
             print(f"{scenario:10s} {key:28s} {LINKING_SYMBOL[scenario]} mean "

@@ -14,11 +14,12 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
-from wam.envs.representation import GRAPHS
+from wam.envs.representation import GRAPHS, OBS_MODES
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import PRESETS, HumanoidParams, make_params
 from wam.sim.motion import MOTIONS, MotionParams
+from wam.sim.scene import SCENARIOS
 
 
 class ConfigError(ValueError):
@@ -192,9 +193,8 @@ def validate(cfg: DictConfig) -> DictConfig:
     except (TypeError, ValueError):
         ok = False
     _check(ok, "seed", seed, "a non-negative integer, or a range a-b in a sweep")
-    _check(cfg.scenario.name in ("upright", "horizontal"), "scenario", cfg.scenario.name,
-           "upright, horizontal")
-    _check(cfg.obs.name in ("wl", "w", "pos"), "obs", cfg.obs.name, "wl, w, pos")
+    _check(cfg.scenario.name in SCENARIOS, "scenario", cfg.scenario.name, ", ".join(SCENARIOS))
+    _check(cfg.obs.name in OBS_MODES, "obs", cfg.obs.name, ", ".join(OBS_MODES))
     _check(cfg.motion.name in MOTIONS, "motion", cfg.motion.name, ", ".join(MOTIONS))
     _check(0.0 <= cfg.noise.sigma <= 1.0, "noise.sigma", cfg.noise.sigma, "0 <= sigma <= 1 (m)")
     _check(0.0 <= cfg.motion.amplitude <= 0.5, "motion.amplitude", cfg.motion.amplitude,

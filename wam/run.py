@@ -23,12 +23,14 @@ from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from wam.agents.callbacks import EPISODE_FIELDS, EVAL_FIELDS, TrainingMonitor, truncate_csv
+from wam.agents.callbacks import TrainingMonitor
 from wam.agents.factory import build_model, env_kwargs, make_vec_env
+from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS, truncate_csv
 from wam.agents.rollout import run_episodes
 from wam.config import ConfigError, register_configs, run_name, validate
 from wam.envs.holding import HoldingEnv
-from wam.provenance import git_commit, machine, versions, write_atomic, write_json
+from wam.files import atomic_path, atomic_write_json, atomic_write_text
+from wam.provenance import git_commit, machine, versions
 
 ONLINE_EVAL_SEED = 10_000
 FINAL_EVAL_SEED = 1_000_000
@@ -78,7 +80,7 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
         print(f"complete already, skipped: {run_dir}")
         return json.loads(summary_path.read_text())
     run_dir.mkdir(parents=True, exist_ok=True)
-    write_atomic(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+    atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
     kwargs = env_kwargs(cfg)
     resume = latest_checkpoint(run_dir)
     done = resume[1]["episodes"] if resume else 0
@@ -123,9 +125,8 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
         monitor.rollout_start_episodes = cfg.train.episodes
         monitor.rollout_start_timesteps = model.num_timesteps
         monitor.checkpoint()
-    tmp = run_dir / ".final_model.zip"
-    model.save(tmp)
-    tmp.replace(run_dir / "final_model.zip")
+    with atomic_path(run_dir / "final_model.zip") as tmp:
+        model.save(tmp)
     t0 = time.perf_counter()
     records = run_episodes(model, venv, FINAL_EVAL_SEED, cfg.train.final_eval_episodes)
     venv.close()
@@ -141,7 +142,7 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
         "command": " ".join(["python -m wam.run", *sys.argv[1:]]),
         "git_commit": git_commit(), "machine": machine(), "versions": versions(),
     }
-    write_json(summary_path, summary)
+    atomic_write_json(summary_path, summary)
     print(f"done: {run_dir}  success {summary['success_rate']:.0%} over {len(records)} "
           f"deterministic episodes, mean final Γ {summary['final_linking_mean']:.2f}, "
           f"{train_wall:.0f} s of training")

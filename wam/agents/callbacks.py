@@ -8,8 +8,6 @@ weights and the episode count belong together.
 from __future__ import annotations
 
 import csv
-import json
-import os
 import time
 from collections import deque
 from collections.abc import Callable
@@ -19,37 +17,19 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 from tqdm import tqdm
 
-EPISODE_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_linking", "success",
-                  "wall_time"]
-EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
-
-
-def truncate_csv(path: Path, fields: list[str], max_episode: int) -> None:
-    """Keep the header and the rows with ``episode <= max_episode`` (resume consistency)."""
-    if not path.exists():
-        return
-    with path.open(newline="") as f:
-        rows = [r for r in csv.DictReader(f) if int(r["episode"]) <= max_episode]
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=fields)
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(tmp, path)
+from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
+from wam.files import atomic_path, atomic_write_json
 
 
 def save_checkpoint(model: object, ckpt_dir: Path, episodes: int, wall_time: float) -> Path:
     """Write ``episode_<N>.zip`` and ``state.json`` atomically; return the zip path."""
     ckpt_dir.mkdir(parents=True, exist_ok=True)
     path = ckpt_dir / f"episode_{episodes:06d}.zip"
-    tmp = ckpt_dir / f".tmp_{episodes:06d}.zip"
-    model.save(tmp)  # type: ignore[attr-defined]
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        model.save(tmp)  # type: ignore[attr-defined]
     state = {"episodes": episodes, "timesteps": int(model.num_timesteps),  # type: ignore[attr-defined]
              "wall_time": wall_time, "checkpoint": path.name}
-    tmp_state = ckpt_dir / ".state.json.tmp"
-    tmp_state.write_text(json.dumps(state, indent=2))
-    os.replace(tmp_state, ckpt_dir / "state.json")
+    atomic_write_json(ckpt_dir / "state.json", state)
     return path
 
 

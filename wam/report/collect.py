@@ -20,6 +20,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
+from wam.sim.transport import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
+
 RUN_NAME = re.compile(
     r"^(?P<scenario>[^-]+)-(?P<body>[^-]+)-(?P<obs>[^-]+)-sigma(?P<sigma>[0-9]+(?:\.[0-9]+)?)$"
 )
@@ -45,30 +48,10 @@ RUNS_COLUMNS = [
     "eval_machine",
     "eval_wall_time_s",
 ]
-EPISODE_COLUMNS = [
-    "episode",
-    "timesteps",
-    "reward_mean",
-    "reward_sum",
-    "final_linking",
-    "success",
-    "wall_time",
-]
-ONLINE_COLUMNS = ["episode", "linking", "success_rate", "n"]
 SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
-TRANSPORT_COLUMNS = [
-    "task",
-    "body",
-    "episode",
-    "final_linking",
-    "gamma_success",
-    "robot_displacement",
-    "humanoid_displacement",
-    "ratio",
-    "held",
-    "self_support",
-]
+TRANSPORT_COLUMNS = list(TRANSPORT_CSV_COLUMNS)
+"""Columns of ``eval/transport.csv`` (``wam.sim.transport.CSV_COLUMNS``) as a list."""
 TRANSPORT_OPTIONAL = ("self_support",)
 """Transport columns absent from older files; read as NaN (for a lift: load not recorded)."""
 TRANSPORT_FRAMES = re.compile(r"^transport_(?P<task>[^_/]+)_frames\.png$")
@@ -215,9 +198,9 @@ def _read_run(
 
     frames: dict[str, pd.DataFrame] = {}
     try:
-        frames["episodes"] = _read_csv(run_dir / "episodes.csv", EPISODE_COLUMNS)
+        frames["episodes"] = _read_csv(run_dir / "episodes.csv", EPISODE_FIELDS)
         if (run_dir / "online_eval.csv").exists():
-            frames["online_eval"] = _read_csv(run_dir / "online_eval.csv", ONLINE_COLUMNS)
+            frames["online_eval"] = _read_csv(run_dir / "online_eval.csv", EVAL_FIELDS)
     except (OSError, ValueError, pd.errors.ParserError) as exc:
         row["status"] = f"failed: {exc}"
         return row, {}
@@ -318,8 +301,8 @@ def collect(runs_root: str | Path, experiment: str | None = None) -> Collection:
     return Collection(
         root=root,
         runs=runs,
-        episodes=_with_run_columns(parts["episodes"], EPISODE_COLUMNS),
-        online_eval=_with_run_columns(parts["online_eval"], ONLINE_COLUMNS),
+        episodes=_with_run_columns(parts["episodes"], EPISODE_FIELDS),
+        online_eval=_with_run_columns(parts["online_eval"], EVAL_FIELDS),
         success=_with_run_columns(parts["success"], SUCCESS_COLUMNS),
         noise=noise,
         transport=_transport_frame(parts["transport"]),

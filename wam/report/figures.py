@@ -125,7 +125,8 @@ def fig6b_online_eval(online_eval: pd.DataFrame, paper: PaperReference) -> Figur
                 c["episode"], c["mean"], color=color, label=f"{OBS_LABELS.get(obs, obs)} (n={n})"
             )
         ax.axhline(
-            SUCCESS_THRESHOLD, color="0.4", ls=":", lw=0.7, label=r"$\Gamma_{\mathrm{ref}} = 1.5$"
+            SUCCESS_THRESHOLD, color="0.4", ls=":", lw=0.7,
+            label=rf"$\Gamma_{{\mathrm{{ref}}}} = {SUCCESS_THRESHOLD:g}$",
         )
         handles, labels = ax.get_legend_handles_labels()
         # Ours first, then the paper, the threshold and the band explanation.

@@ -29,17 +29,25 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from wam.envs.representation import OBS_MODES
+from wam.envs.reward import RewardParams
+from wam.sim.humanoid import PRESETS
+from wam.sim.transport import TASKS
+
 from .collect import Collection, missing_runs, sigma_key
 from .paper import PaperReference, load_paper_reference
 
 SMOOTH_WINDOW = 10
 CI_LEVEL = 0.95
-CONDITIONS = ("standard", "slim", "stout", "floating", "horizontal")
-OBS_ORDER = ("wl", "w", "pos")
+CONDITIONS = (*PRESETS, "floating", "horizontal")
+"""Evaluation conditions of ``wam.evaluate``: each body preset in waves, the floating standard
+body and the horizontal scenario."""
+OBS_ORDER = tuple(OBS_MODES)
 OBS_LABELS = {"wl": "W+L", "w": "W", "pos": "P"}
 PAPER_SIGMAS = ("0.0", "0.1", "0.2", "0.3")
-SUCCESS_THRESHOLD = 1.5
-TRANSPORT_TASKS = ("drag", "lift")
+SUCCESS_THRESHOLD = RewardParams.linking_ref
+"""Γ-success: final Γ above the reward's reference linking (the default ``env.linking_ref``)."""
+TRANSPORT_TASKS = TASKS
 TRANSPORT_TABLE_COLUMNS = [
     "task",
     "self_support_pct",

@@ -1,7 +1,7 @@
 """The only module of wam.report that writes files: figures, tables, results.json, README.md.
 
-Every output is rendered in memory first and then written atomically (temporary file in the
-target directory + ``os.replace``), so a reader never sees a half-written report file.
+Every output is rendered in memory first and then written with ``wam.files.atomic_write_bytes``,
+so a reader never sees a half-written report file.
 """
 
 from __future__ import annotations
@@ -9,8 +9,6 @@ from __future__ import annotations
 import io
 import json
 import math
-import os
-import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -18,6 +16,8 @@ from typing import Any
 
 import pandas as pd
 from matplotlib.figure import Figure
+
+from wam.files import atomic_write_bytes
 
 from .collect import (
     Collection,
@@ -56,27 +56,6 @@ TABLE_FILES = (
 )
 TRANSPORT_COMMAND = "python -m wam.transport run_dir=... task=drag"
 LIFT_COMMANDS = "`task=lift` and `task=lift lift_self_support=0`"
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same directory and os.replace."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.chmod(tmp, 0o644)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Atomic UTF-8 text write (see :func:`atomic_write_bytes`)."""
-    atomic_write_bytes(path, text.encode("utf-8"))
 
 
 def _png(fig: Figure) -> bytes:

@@ -63,6 +63,11 @@ from wam.sim.motion import MotionParams
 from wam.sim.scene import Placement, Scene
 
 TASKS = ("drag", "lift")
+CSV_COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
+               "humanoid_displacement", "ratio", "held", "self_support")
+"""Columns of a run's ``eval/transport.csv`` (written by ``python -m wam.transport``, read by
+the report); ``self_support`` is the lift's ``lift_self_support`` (empty for drag), so rows of
+a lift say what load the arms carried."""
 
 DRAG_DAMPING = 30.0
 """Translational water drag on the released humanoid, N·s/m (linear)."""

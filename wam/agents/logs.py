@@ -1,0 +1,36 @@
+"""The training logs of a run folder: the columns of ``episodes.csv`` and ``online_eval.csv``.
+
+Defined here, beside the callback that writes them (``wam.agents.callbacks``), in a module with
+no heavy imports, so the report reads them without loading torch.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from wam.files import atomic_path
+
+EPISODE_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_linking", "success",
+                  "wall_time"]
+"""Columns of ``episodes.csv``: one row per training episode."""
+EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
+"""Columns of ``online_eval.csv``: one row per online evaluation."""
+
+
+def truncate_csv(path: Path, fields: list[str], max_episode: int) -> None:
+    """Keep the header and the rows with ``episode <= max_episode`` (resume consistency).
+
+    Args:
+        path: a log CSV of a run (nothing happens when it does not exist).
+        fields: its columns (``EPISODE_FIELDS`` or ``EVAL_FIELDS``).
+        max_episode: the episode count of the checkpoint the run resumes from.
+    """
+    if not path.exists():
+        return
+    with path.open(newline="") as f:
+        rows = [r for r in csv.DictReader(f) if int(r["episode"]) <= max_episode]
+    with atomic_path(path) as tmp, tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields)
+        writer.writeheader()
+        writer.writerows(rows)
