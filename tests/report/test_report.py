@@ -723,7 +723,7 @@ def test_cli_module_end_to_end(runs_root: Path, tmp_path: Path) -> None:
 
 def test_targets_section_reports_met_and_missed() -> None:
     """Every target appears with its verdict; a missing number says 'no data', never 'met'."""
-    from wam.report.write import _targets_section
+    from wam.report.targets import section as _targets_section
 
     results = {"success": {"standard": {"mean": 99.5}, "slim": {"mean": 97.0}},
                "noise": {"0.0": [0.2, 1.8]},
@@ -747,13 +747,21 @@ def test_targets_section_reports_met_and_missed() -> None:
 
 
 def test_every_target_has_a_cause_note() -> None:
-    from wam.report.write import MISSED_NOTES, TARGETS
+    from wam.report.targets import FINDINGS_DIR, load_finding, load_targets
 
-    assert {label for label, _, _ in TARGETS} | {"ordering"} == set(MISSED_NOTES)
+    targets = load_targets()
+    assert targets.numbers and targets.orderings
+    assert set(targets.findings) == {p.name for p in FINDINGS_DIR.glob("*.md")}
+    titles = {load_finding(name)[0] for name in targets.findings}
+    assert {t.label for t in targets.numbers} | {"ablation ordering"} == titles
 
 
 def test_calibration_section_shows_both_scenarios() -> None:
-    from wam.report.write import _stage_sections
+    from wam.report.readme import SECTIONS, Context
+
+    def _stage_sections(meta: dict) -> list[str]:
+        ctx = Context(None, {}, {}, (), meta)  # type: ignore[arg-type]
+        return SECTIONS["calibration"](ctx) + SECTIONS["reproduction"](ctx)
 
     cell = {"linking_mean": 1.5, "linking_min": 1.25, "linking_max": 1.75}
     res = {f"standard/still/{p}": cell for p in ("scripted", "zero", "random")}

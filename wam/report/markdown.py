@@ -1,0 +1,113 @@
+"""Markdown tables of the report: success rates, transport, calibration, runs.
+
+Each function returns the table as text or as lines; none reads files or computes statistics
+(those come from ``tables`` and ``collect``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import pandas as pd
+
+from wam.calibrate import POLICIES
+
+from . import fmt
+from .collect import Collection
+
+
+def success_markdown(table: pd.DataFrame) -> str:
+    """Markdown version of the success table (mean ± s.d. in %).
+
+    Args:
+        table: ``tables.success_table`` (one row per condition, with the paper's numbers).
+
+    Returns:
+        The table, ending with a newline.
+    """
+    lines = [
+        "| Condition | This reproduction (%) | Batches | Episodes | Paper (%) |",
+        "|---|---|---|---|---|",
+    ]
+    for r in table.itertuples():
+        if math.isfinite(r.paper_mean):
+            paper = f"{r.paper_mean:.1f}" + (
+                f" ± {r.paper_std:.2f}" if math.isfinite(r.paper_std) else " (text only)"
+            )
+        else:
+            paper = "not reported"
+        lines.append(
+            f"| {r.condition} | {r.mean:.1f} ± {r.std:.2f} | {r.n_batches} | {r.n_episodes} "
+            f"| {paper} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def transport_markdown(table: pd.DataFrame) -> str:
+    """Markdown version of the transport table (rates in %); the Task column is the label, so
+    a lift names its self-support.
+
+    Args:
+        table: ``tables.transport_table``.
+
+    Returns:
+        The table, ending with a newline.
+    """
+    lines = [
+        "| Task | Body | Episodes | Γ-success (%) | Physical hold (%) "
+        "| Held given Γ-success (%) | corr(Γ_U, held) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.label} | {r.body} | {r.n} | {fmt.pct(r.gamma_success_pct)} "
+            f"| {fmt.pct(r.held_pct)} | {fmt.pct(r.held_given_gamma_pct)} "
+            f"| {fmt.corr(r.corr_linking_held)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def calibration_table(res: Mapping[str, Any]) -> list[str]:
+    """Markdown rows of one scenario's calibration: body/motion × policy (in the order of
+    ``wam.calibrate.POLICIES``), mean [min, max].
+
+    Args:
+        res: ``calibration.json``'s results of one scenario, keyed ``body/motion/policy``.
+
+    Returns:
+        The table's lines.
+    """
+    lines = ["| body / motion | scripted hold | zero action | random |", "|---|---|---|---|"]
+    for key in sorted({k.rsplit("/", 1)[0] for k in res}):
+        cells = [f"{fmt.num(res[f'{key}/{p}']['linking_mean'])} "
+                 f"[{fmt.num(res[f'{key}/{p}']['linking_min'])}, "
+                 f"{fmt.num(res[f'{key}/{p}']['linking_max'])}]"
+                 for p in POLICIES]
+        lines.append(f"| {key} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def runs_table(collection: Collection) -> list[str]:
+    """Markdown rows of every run folder: status, commit, machine, wall times."""
+    lines = [
+        "| Run | Status | Commit | Machine | Train wall time (s) | Eval wall time (s) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in collection.runs.itertuples():
+        lines.append(
+            f"| `{r.path}` | {r.status} | {fmt.text(r.git_commit)} | {fmt.text(r.machine)} "
+            f"| {fmt.num(r.wall_time_s, 1)} | {fmt.num(r.eval_wall_time_s, 1)} |"
+        )
+    return lines
+
+
+def eval_commands(collection: Collection) -> list[str]:
+    """One bullet per evaluated run: its evaluation command, commit, machine and wall time."""
+    runs = collection.runs[collection.runs["eval_command"].notna()]
+    return [
+        f"- `{r.path}`: `{r.eval_command}` (commit {fmt.text(r.eval_git_commit)}, machine "
+        f"{fmt.text(r.eval_machine)}, {fmt.num(r.eval_wall_time_s, 1)} s)"
+        for r in runs.itertuples()
+    ]
