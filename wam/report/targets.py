@@ -58,7 +58,7 @@ class Targets:
     @property
     def findings(self) -> list[str]:
         """The finding files the targets name, each once, in order of appearance."""
-        names = [t.finding for t in (*self.numbers, *self.orderings)]
+        names = [t.finding for t in self.numbers] + [t.finding for t in self.orderings]
         return list(dict.fromkeys(names))
 
 
