@@ -126,40 +126,42 @@ def _condition(ctx: Context) -> list[str]:
             "total)."]
 
 
+def _figure(ctx: Context, name: str, caption: str) -> list[str]:
+    """A figure of the report with its caption, when the figure was drawn (no lines else)."""
+    if name not in ctx.files:
+        return []
+    alt = "Fig. " + name.split("_", 1)[0].removeprefix("fig")
+    return [f"![{alt}]({name})", "", caption, ""]
+
+
 @section("fig6a")
 def _fig6a(ctx: Context) -> list[str]:
-    lines: list[str] = []
-    if "fig6a_reward.png" in ctx.files:
-        lines += ["![Fig. 6a](fig6a_reward.png)", "",
-                  "Reward mean per step of every episode, each run smoothed with a "
-                  f"{SMOOTH_WINDOW}-point centred rolling mean, then averaged over seeds; "
-                  "band = ±1 sample s.d. over seeds.", ""]
-    return [*lines, *sentences.reward_sentences(ctx.results), ""]
+    caption = ("Reward mean per step of every episode, each run smoothed with a "
+               f"{SMOOTH_WINDOW}-point centred rolling mean, then averaged over seeds; "
+               "band = ±1 sample s.d. over seeds.")
+    return [*_figure(ctx, "fig6a_reward.png", caption),
+            *sentences.reward_sentences(ctx.results), ""]
 
 
 @section("fig6b")
 def _fig6b(ctx: Context) -> list[str]:
-    lines: list[str] = []
-    if "fig6b_online_eval.png" in ctx.files:
-        lines += ["![Fig. 6b](fig6b_online_eval.png)", "",
-                  "Mean final Γ_U of the deterministic policy vs training episode (log x); band = "
-                  "95 % Student-t confidence interval of the mean over seeds. Dashed: paper W+L "
-                  "with its 95 % CI band.", ""]
-    return [*lines, *sentences.online_sentences(ctx.results, ctx.paper), ""]
+    caption = ("Mean final Γ_U of the deterministic policy vs training episode (log x); band = "
+               "95 % Student-t confidence interval of the mean over seeds. Dashed: paper W+L "
+               "with its 95 % CI band.")
+    return [*_figure(ctx, "fig6b_online_eval.png", caption),
+            *sentences.online_sentences(ctx.results, ctx.paper), ""]
 
 
 @section("fig8")
 def _fig8(ctx: Context) -> list[str]:
-    lines: list[str] = []
-    if "fig8_noise.png" in ctx.files:
-        lines += ["![Fig. 8](fig8_noise.png)", "",
-                  "Γ_U after each step for each perception-noise σ (m); band = 95 % Student-t CI "
-                  "of the mean over episodes. Right panel: the paper's curves and bands. Note "
-                  "that the paper's bands (half-width ≈ 0.57 at step 10, 100 episodes) are "
-                  "symmetric about the mean and far wider than a CI of the mean over 100 "
-                  "episodes; they look like ±1.96 s.d. of single episodes, so band widths are "
-                  "not directly comparable.", ""]
-    return [*lines, *sentences.noise_sentences(ctx.results, ctx.paper), ""]
+    caption = ("Γ_U after each step for each perception-noise σ (m); band = 95 % Student-t CI "
+               "of the mean over episodes. Right panel: the paper's curves and bands. Note "
+               "that the paper's bands (half-width ≈ 0.57 at step 10, 100 episodes) are "
+               "symmetric about the mean and far wider than a CI of the mean over 100 "
+               "episodes; they look like ±1.96 s.d. of single episodes, so band widths are "
+               "not directly comparable.")
+    return [*_figure(ctx, "fig8_noise.png", caption),
+            *sentences.noise_sentences(ctx.results, ctx.paper), ""]
 
 
 @section("fig4")
@@ -167,19 +169,19 @@ def _fig4(ctx: Context) -> list[str]:
     if "fig4_heatmaps.png" not in ctx.files or ctx.matrices is None:
         return ["- No eval/matrices.npz found.", ""]
     g0, g1 = ctx.matrices.get("linking_first"), ctx.matrices.get("linking_final")
-    return ["![Fig. 4](fig4_heatmaps.png)", "",
-            f"W_U (20×14) and L_U (38×3) at the first and final step of one episode of "
-            f"`{ctx.eval_dir}`; colour scales shared per row. Γ_U rises from "
-            f"{fmt.num(None if g0 is None else float(g0))} to "
-            f"{fmt.num(None if g1 is None else float(g1))} "
-            "(paper Fig. 4 shows the same qualitative increase; it gives no numbers).", ""]
+    return _figure(ctx, "fig4_heatmaps.png",
+                   f"W_U (20×14) and L_U (38×3) at the first and final step of one episode of "
+                   f"`{ctx.eval_dir}`; colour scales shared per row. Γ_U rises from "
+                   f"{fmt.num(None if g0 is None else float(g0))} to "
+                   f"{fmt.num(None if g1 is None else float(g1))} "
+                   "(paper Fig. 4 shows the same qualitative increase; it gives no numbers).")
 
 
 @section("fig7")
 def _fig7(ctx: Context) -> list[str]:
     if "fig7_holds.png" not in ctx.files or not ctx.holds:
         return ["- No eval/holds.json found.", ""]
-    lines = ["![Fig. 7](fig7_holds.png)", "", f"Rendered final holds from `{ctx.eval_dir}`.", ""]
+    lines = _figure(ctx, "fig7_holds.png", f"Rendered final holds from `{ctx.eval_dir}`.")
     examples = ctx.paper.get("holds_examples", {})
     for c, h in ctx.holds.items():
         ref = examples.get(c)
