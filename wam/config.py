@@ -15,11 +15,12 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
 from wam.envs.domain import Domain, from_dict
-from wam.envs.representation import GRAPHS
+from wam.envs.representation import GRAPHS, OBS_MODES
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import PRESETS, HumanoidParams, make_params
 from wam.sim.motion import MOTIONS, MotionParams
+from wam.sim.scene import SCENARIOS
 
 
 class ConfigError(ValueError):
@@ -213,9 +214,9 @@ def body_params(cfg: DictConfig) -> HumanoidParams:
     assert isinstance(values, dict)
     name = values.pop("name")
     _check(name in PRESETS, "body", name, ", ".join(PRESETS))
-    overrides = {k: v for k, v in values.items() if v is not None}
+    overrides = {str(k): v for k, v in values.items() if v is not None}
     try:
-        return make_params(name, **overrides)
+        return make_params(str(name), **overrides)
     except ValueError as err:
         raise ConfigError(str(err)) from None
 
@@ -225,7 +226,7 @@ def domain_of(cfg: DictConfig) -> Domain:
     values = OmegaConf.to_container(cfg.domain, resolve=True)
     assert isinstance(values, dict)
     try:
-        domain = from_dict(values)
+        domain = from_dict({str(k): v for k, v in values.items()})
         domain.validate(int(cfg.env.max_steps))
     except (ValueError, TypeError) as err:
         raise ConfigError(str(err)) from None
@@ -248,7 +249,9 @@ def load_run_config(path: str | Path) -> DictConfig:
     for key, value in ADDED_KEYS.items():
         if OmegaConf.select(saved, key) is None:
             OmegaConf.update(saved, key, value)
-    return validate(OmegaConf.merge(OmegaConf.structured(Config), saved))
+    merged = OmegaConf.merge(OmegaConf.structured(Config), saved)
+    assert isinstance(merged, DictConfig)
+    return validate(merged)
 
 
 def validate(cfg: DictConfig) -> DictConfig:
@@ -260,9 +263,8 @@ def validate(cfg: DictConfig) -> DictConfig:
     except (TypeError, ValueError):
         ok = False
     _check(ok, "seed", seed, "a non-negative integer, or a range a-b in a sweep")
-    _check(cfg.scenario.name in ("upright", "horizontal"), "scenario", cfg.scenario.name,
-           "upright, horizontal")
-    _check(cfg.obs.name in ("wl", "w", "pos"), "obs", cfg.obs.name, "wl, w, pos")
+    _check(cfg.scenario.name in SCENARIOS, "scenario", cfg.scenario.name, ", ".join(SCENARIOS))
+    _check(cfg.obs.name in OBS_MODES, "obs", cfg.obs.name, ", ".join(OBS_MODES))
     _check(cfg.motion.name in MOTIONS, "motion", cfg.motion.name, ", ".join(MOTIONS))
     _check(0.0 <= cfg.noise.sigma <= 1.0, "noise.sigma", cfg.noise.sigma, "0 <= sigma <= 1 (m)")
     _check(0.0 <= cfg.motion.amplitude <= 0.5, "motion.amplitude", cfg.motion.amplitude,

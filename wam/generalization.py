@@ -58,18 +58,18 @@ def load_grid(node: DictConfig | dict[str, Any]) -> dict[str, Condition]:
     values = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
     assert isinstance(values, dict)
     grid: dict[str, Condition] = {}
-    for name, spec in values.items():
-        spec = dict(spec)
+    for key, spec in values.items():
+        name, spec = str(key), dict(spec)
         kind = spec.pop("kind", None)
         if kind not in KINDS:
             raise ValueError(f"generalization.conditions.{name}.kind={kind!r}; allowed: "
                              f"{', '.join(KINDS)}")
         try:
-            domain = from_dict({"name": str(name), **spec})
+            domain = from_dict({"name": name, **spec})
             domain.validate(10)
         except ValueError as err:
             raise ValueError(f"generalization.conditions.{name}: {err}") from None
-        grid[str(name)] = Condition(str(name), kind, domain)
+        grid[name] = Condition(name, kind, domain)
     return grid
 
 

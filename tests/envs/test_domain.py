@@ -126,7 +126,8 @@ def test_env_rebuilds_the_scene_for_a_drawn_body() -> None:
     _, a = env.reset(seed=0)
     ha = env.scene.humanoid.height
     _, b = env.reset(seed=1)
-    assert ha == a["domain"]["body_height"] and env.scene.humanoid.height == b["domain"]["body_height"]
+    assert ha == a["domain"]["body_height"]
+    assert env.scene.humanoid.height == b["domain"]["body_height"]
     assert ha != env.scene.humanoid.height
     env.close()
 

@@ -11,13 +11,20 @@ from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
-from wam.agents.policy import TopologyLstmPolicy
 from wam.agents.normalise import measure
+from wam.agents.policy import TopologyExtractor, TopologyLstmPolicy
 from wam.config import body_params, domain_of
 from wam.envs.holding import HoldingEnv
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
 from wam.sim.motion import MotionParams
+
+
+def _mapping(node: DictConfig) -> dict[str, Any]:
+    """A config node as a plain dict with string keys."""
+    values = OmegaConf.to_container(node, resolve=True)
+    assert isinstance(values, dict)
+    return {str(k): v for k, v in values.items()}
 
 
 def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
@@ -26,7 +33,7 @@ def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
     kwargs: dict[str, Any] = {
         "scenario": cfg.scenario.name,
         "body": body_params(cfg),
-        "motion": MotionParams(**OmegaConf.to_container(cfg.motion, resolve=True)),
+        "motion": MotionParams(**_mapping(cfg.motion)),
         "obs": cfg.obs.name,
         "noise_sigma": float(cfg.noise.sigma),
         "max_steps": int(e.max_steps),
@@ -95,5 +102,7 @@ def build_model(cfg: DictConfig, venv: VecEnv, tensorboard_log: str | None,
     )
     if a.obs_norm == "data" and fit_normalisation:
         stats = measure(env_kwargs(cfg), float(a.initial_std))
-        model.policy.features_extractor.set_normalisation(stats)
+        extractor = model.policy.features_extractor
+        assert isinstance(extractor, TopologyExtractor)
+        extractor.set_normalisation(stats)
     return model

@@ -78,7 +78,7 @@ class TopologyExtractor(BaseFeaturesExtractor):
                 key: nn.Sequential(
                     nn.Flatten(),
                     nn.Linear(
-                        int(np.prod(observation_space.spaces[key].shape)),
+                        int(np.prod(_shape(observation_space.spaces[key]))),
                         branch_dim,
                     ),
                     nn.ReLU(),
@@ -93,7 +93,7 @@ class TopologyExtractor(BaseFeaturesExtractor):
         self.normalize = bool(normalize)
         if self.normalize:
             for key in self.keys:
-                shape = observation_space.spaces[key].shape
+                shape = _shape(observation_space.spaces[key])
                 self.register_buffer(f"obs_mean_{key}", th.zeros(shape))
                 self.register_buffer(f"obs_scale_{key}", th.ones(shape))
 
@@ -121,6 +121,13 @@ class TopologyExtractor(BaseFeaturesExtractor):
                 x = (x - getattr(self, f"obs_mean_{key}")) / getattr(self, f"obs_scale_{key}")
             branch_out.append(self.branches[key](x))
         return self.merge(th.cat(branch_out, dim=1))
+
+
+def _shape(space: gym.Space) -> tuple[int, ...]:
+    """The shape of a Box observation space (checked to be set)."""
+    if space.shape is None:
+        raise ValueError(f"observation space {space!r} has no shape")
+    return tuple(space.shape)
 
 
 def _inverse_softplus(y: float) -> float:
@@ -274,10 +281,11 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
 
         # The std head starts input-independent: std == initial_std exactly for any latent.
         std_linear = self.std_net[0]
+        assert isinstance(std_linear, nn.Linear)
         nn.init.zeros_(std_linear.weight)
         nn.init.constant_(std_linear.bias, _inverse_softplus(self.initial_std - self.std_floor))
 
-        self.optimizer = self.optimizer_class(
+        self.optimizer = self.optimizer_class(  # type: ignore[call-arg]
             self.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
         )
 
@@ -303,7 +311,7 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
         return self.action_dist
 
     @staticmethod
-    def _process_sequence(
+    def _process_sequence(  # type: ignore[override]
         features: th.Tensor,
         lstm_states: tuple[th.Tensor, th.Tensor],
         episode_starts: th.Tensor,
@@ -327,7 +335,7 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
         n_seq = lstm_states[0].shape[1]
         starts = episode_starts.reshape((n_seq, -1))
         if starts.shape[1] > 1 and th.any(starts[:, 1:] != 0.0):
-            return RecurrentActorCriticPolicy._process_sequence(
+            return RecurrentActorCriticPolicy._process_sequence(  # type: ignore[return-value]
                 features, lstm_states, episode_starts, lstm
             )
         # (n_seq * max_len, f) -> (max_len, n_seq, f)

@@ -81,6 +81,7 @@ def run_episodes(model: RecurrentPPO, venv: VecEnv, first_seed: int, n_episodes:
             action, states = model.predict(fed, state=states, episode_start=starts,
                                            deterministic=True)
             obs, _, dones, infos = venv.step(action)
+            assert isinstance(obs, dict)
             starts = dones
             t += 1
             for i in np.flatnonzero(~done):
@@ -92,12 +93,12 @@ def run_episodes(model: RecurrentPPO, venv: VecEnv, first_seed: int, n_episodes:
                     seen[i].append(final_obs[i])
                 else:
                     seen[i].append({k: v[i].copy() for k, v in obs.items()})
-        for i in range(min(n, n_episodes - start)):
+        for j in range(min(n, n_episodes - start)):
             records.append(EpisodeRecord(
-                seed=first_seed + start + i, linking=linking[i],
-                success=bool(final_info[i].get("success", False)), final_info=final_info[i],
-                first_obs={k: v[i] for k, v in first.items()}, final_obs=final_obs[i],
-                observations=seen[i]))
+                seed=first_seed + start + j, linking=linking[j],
+                success=bool(final_info[j].get("success", False)), final_info=final_info[j],
+                first_obs={k: v[j] for k, v in first.items()}, final_obs=final_obs[j],
+                observations=seen[j]))
     return records
 
 

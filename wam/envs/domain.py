@@ -84,7 +84,8 @@ class Domain:
         if self.square is not None and not 0.0 <= self.square <= 1.0:
             raise ValueError(f"domain.square={self.square!r}; allowed: 0 <= square <= 1 (m)")
         if self.amplitude is not None and not 0.0 <= self.amplitude[0] <= self.amplitude[1] <= 0.5:
-            raise ValueError(f"domain.amplitude={list(self.amplitude)!r}; allowed: within [0, 0.5] m")
+            raise ValueError(f"domain.amplitude={list(self.amplitude)!r}; "
+                             f"allowed: within [0, 0.5] m")
         if self.period is not None and not self.period[0] > 0.0:
             raise ValueError(f"domain.period={list(self.period)!r}; allowed: periods > 0 s")
         if not 0.0 <= self.drift_prob <= 1.0:

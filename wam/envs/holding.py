@@ -237,6 +237,7 @@ class HoldingEnv(gym.Env):
         if report.stable and self._drift is not None and self._t == self._drift.step:
             report = self.scene.drift(self._drift)
         self._t += 1
+        info: dict[str, Any]
         if not (report.stable and self.scene.is_finite()):
             info = {"linking": self._linking, "terms": {}, "z_r": 0.0, "z_l": 0.0,
                     "success": False, "is_success": False, "unstable": True, "step": self._t,

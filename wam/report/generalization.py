@@ -18,6 +18,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from wam.files import atomic_path
+
 FRAME_COLUMNS = ["experiment", "obs", "domain", "seed", "condition", "kind", "feed", "episode",
                  "final_linking", "success"]
 OBS_LABELS = {"wl": "W+L", "w": "W", "pos": "P"}
@@ -142,8 +144,6 @@ def figure(table: pd.DataFrame, path: Path) -> None:
     ax.legend(fontsize=7, ncol=2)
     ax.set_title("Generalisation grid: closed loop (bars, ± s.d. over seeds), open loop (o)")
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
-    tmp.replace(path)

@@ -274,4 +274,5 @@ class Scene:
                     and np.abs(d.qvel).max(initial=0.0) < 1e3)
 
 
-__all__ = ["Scene", "Placement", "EpisodeCondition", "SCENARIOS", "DEFAULT_PLACEMENTS", "CURVE_SEGMENTS"]
+__all__ = ["Scene", "Placement", "EpisodeCondition", "SCENARIOS", "DEFAULT_PLACEMENTS",
+           "CURVE_SEGMENTS"]

@@ -1,0 +1,99 @@
+"""The generalisation results across runs (``wam.report.generalization``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from wam.report.generalization import (
+    collect_generalization,
+    figure,
+    generalization_table,
+    ordering,
+    per_seed,
+)
+
+
+def fake_run(root: Path, name: str, obs: str, domain: str, seed: int,
+             success: dict[str, tuple[list[int], list[int] | None]]) -> Path:
+    """A complete run folder with a generalization.csv: per condition the closed-loop
+    successes and (optionally) the open-loop ones on the first episodes."""
+    run = root / name / f"seed={seed}"
+    (run / "eval").mkdir(parents=True)
+    (run / "config.yaml").write_text(yaml.safe_dump(
+        {"experiment": name.split("/")[0], "obs": {"name": obs}, "domain": {"name": domain},
+         "seed": seed}))
+    (run / "summary.json").write_text(json.dumps({"seed": seed}))
+    rows = []
+    for condition, (closed, opened) in success.items():
+        rows += [(condition, "extrapolation", "closed", k, 2.0 * s, s)
+                 for k, s in enumerate(closed)]
+        rows += [(condition, "extrapolation", "open", k, 1.0, s)
+                 for k, s in enumerate(opened or [])]
+    pd.DataFrame(rows, columns=["condition", "kind", "feed", "episode", "final_linking",
+                                "success"]).to_csv(run / "eval" / "generalization.csv", index=False)
+    return run
+
+
+@pytest.fixture()
+def root(tmp_path: Path) -> Path:
+    fake_run(tmp_path, "wide/a", "wl", "wide", 0, {"c1": ([1, 1, 1, 0], [1, 0]),
+                                                  "c2": ([1, 1, 0, 0], None)})
+    fake_run(tmp_path, "wide/a", "wl", "wide", 1, {"c1": ([1, 1, 0, 0], None),
+                                                  "c2": ([1, 0, 0, 0], None)})
+    fake_run(tmp_path, "wide/b", "pos", "wide", 0, {"c1": ([1, 0, 0, 0], None),
+                                                   "c2": ([0, 0, 0, 0], None)})
+    fake_run(tmp_path, "wide/b", "pos", "wide", 1, {"c1": ([1, 1, 0, 0], None),
+                                                   "c2": ([0, 0, 0, 0], None)})
+    fake_run(tmp_path, "deep/nested/paper", "wl", "paper", 0, {"c1": ([0, 0, 0, 0], None),
+                                                              "c2": ([0, 0, 0, 0], None)})
+    incomplete = fake_run(tmp_path, "wide/c", "w", "wide", 0, {"c1": ([1, 1, 1, 1], None)})
+    (incomplete / "summary.json").unlink()
+    return tmp_path
+
+
+def test_collect_reads_configs_at_any_depth_and_skips_incomplete(root: Path) -> None:
+    frame = collect_generalization(root)
+    groups = set(zip(frame["domain"], frame["obs"], frame["seed"], strict=True))
+    assert groups == {("wide", "wl", 0), ("wide", "wl", 1), ("wide", "pos", 0),
+                      ("wide", "pos", 1), ("paper", "wl", 0)}
+
+
+def test_table_means_and_sds_over_seeds(root: Path) -> None:
+    table = generalization_table(collect_generalization(root)).set_index(
+        ["condition", "domain", "obs"])
+    row = table.loc[("c1", "wide", "wl")]
+    assert row["n"] == 2
+    assert row["closed_mean"] == pytest.approx(62.5)          # 75 % and 50 %
+    assert row["closed_sd"] == pytest.approx(np.std([75, 50], ddof=1))
+    assert row["open_mean"] == 50.0 and row["n_controls"] == 1
+    assert row["gap_open_mean"] == 50.0                          # closed on eps 0-1: 100 %
+    assert "open_mean" not in table.columns or np.isnan(table.loc[("c2", "wide", "wl"),
+                                                                  "open_mean"])
+
+
+def test_ordering_pairs_seeds(root: Path) -> None:
+    result = ordering(collect_generalization(root), "wide")
+    # wl: seed 0 (75 + 50) / 2 = 62.5, seed 1 (50 + 25) / 2 = 37.5
+    assert result["mean"]["wl"] == pytest.approx(50.0)
+    pair = result["pairs"]["wl-pos"]
+    # per seed: wl (62.5, 37.5) vs pos (12.5, 25) -> diffs 50, 12.5
+    assert pair["diff"] == pytest.approx(31.25) and pair["n_seeds"] == 2
+    assert pair["ci95"][0] >= 12.5 - 1e-9 and pair["ci95"][1] <= 50 + 1e-9
+    assert pair["p_first_better"] == 1.0
+
+
+def test_per_seed_has_one_row_per_run_and_condition(root: Path) -> None:
+    seeds = per_seed(collect_generalization(root))
+    assert len(seeds) == 10
+
+
+def test_figure_is_written(root: Path, tmp_path: Path) -> None:
+    out = tmp_path / "fig" / "generalization.png"
+    figure(generalization_table(collect_generalization(root)), out)
+    assert out.read_bytes()[:4] == b"\x89PNG"
