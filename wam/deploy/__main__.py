@@ -1,4 +1,6 @@
-"""``python -m wam.deploy --policy RUN_DIR_OR_ZIP [--config CONFIG]``: a JSON-lines controller.
+"""``python -m wam.deploy --policy RUN_DIR_OR_ZIP_OR_ONNX [--config CONFIG]``: a JSON-lines
+controller; ``python -m wam.deploy export --policy RUN_DIR --out policy.onnx`` exports the policy
+for onnxruntime (``wam.deploy.export``).
 
 Each stdin line is ``{"joint_angles": {...} or [...14], "skeleton": {"neck": [x, y, z], ...}}``
 (keypoints in Baxter's base frame, metres), optionally with ``"reset": true`` to start a new
@@ -60,13 +62,19 @@ def serve(controller: HoldingController, lines: IO[str], out: IO[str], err: IO[s
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Parse the arguments, load the policy, serve stdin."""
+    """Parse the arguments, load the policy, serve stdin (or ``export ...``: export it)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["export"]:
+        from wam.deploy.export import main as export_main
+
+        return export_main(argv[1:])
     parser = argparse.ArgumentParser(
         prog="python -m wam.deploy",
         description="Joint targets for Baxter from a trained holding policy: JSON lines on "
                     "stdin (joint_angles, skeleton in the base frame), JSON lines on stdout.")
     parser.add_argument("--policy", required=True,
-                        help="a run directory (final_model.zip + config.yaml) or a .zip")
+                        help="a run directory (final_model.zip + config.yaml), a .zip, or an "
+                             ".onnx export (python -m wam.deploy export)")
     parser.add_argument("--config", default=None,
                         help="the run's config.yaml (default: the one beside the policy)")
     args = parser.parse_args(argv)

@@ -19,11 +19,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
-from sb3_contrib import RecurrentPPO
 
 from wam.config import load_run_config
 from wam.envs import representation
@@ -38,6 +37,11 @@ from wam.sim.baxter import (
     qpos_indices,
 )
 from wam.sim.humanoid import ABOVE_SHOULDERS, KEYPOINTS, curves_from_keypoints
+
+if TYPE_CHECKING:  # torch is imported only when a torch policy is loaded (not for .onnx)
+    from sb3_contrib import RecurrentPPO
+
+    from wam.deploy.onnx_policy import OnnxPolicy
 
 JOINT_TOLERANCE = 0.05
 """Radians a measured joint angle may lie outside its joint range (encoder noise, soft limits)."""
@@ -202,7 +206,8 @@ class HoldingController:
     between steps until ``reset``) and returns the next joint targets, clipped to the ranges.
 
     Args:
-        model: the trained ``RecurrentPPO``.
+        model: the trained ``RecurrentPPO``, or an ``OnnxPolicy`` (its export, run with
+            onnxruntime).
         scenario: ``upright`` or ``horizontal`` (chooses the representation).
         obs_mode: ``wl``, ``w`` or ``pos``; must match the model's observation space.
         action_scale: radians of target change per unit action (the training env's).
@@ -210,7 +215,7 @@ class HoldingController:
             ``episode`` the first step after ``reset`` fixes the Laplacian graph.
     """
 
-    def __init__(self, model: RecurrentPPO, scenario: str, obs_mode: str,
+    def __init__(self, model: RecurrentPPO | OnnxPolicy, scenario: str, obs_mode: str,
                  action_scale: float, laplacian_graph: str = "step") -> None:
         check_policy_settings(scenario, obs_mode, action_scale, laplacian_graph)
         shapes = SHAPES[scenario]
@@ -234,7 +239,20 @@ class HoldingController:
     def load(cls, policy_path: str | Path,
              config_path: str | Path | None = None) -> HoldingController:
         """Load a run directory (``final_model.zip`` + ``config.yaml``) or a ``.zip`` whose
-        config is ``config_path`` or the ``config.yaml`` beside it."""
+        config is ``config_path`` or the ``config.yaml`` beside it; or an ``.onnx`` export
+        (``python -m wam.deploy export``), run with onnxruntime without importing torch, whose
+        settings come from the file itself (``config_path`` must then be None)."""
+        if Path(policy_path).suffix == ".onnx":
+            from wam.deploy.onnx_policy import OnnxPolicy
+
+            if config_path is not None:
+                raise ValueError("an .onnx policy carries its own settings; allowed: no config")
+            onnx_policy = OnnxPolicy(policy_path)
+            s = onnx_policy.settings
+            return cls(onnx_policy, s["scenario"], s["obs"], s["action_scale"],
+                       s["laplacian_graph"])
+        from sb3_contrib import RecurrentPPO
+
         zip_path, config = _resolve_paths(policy_path, config_path)
         cfg = load_run_config(config)
         model = RecurrentPPO.load(zip_path, device="cpu")

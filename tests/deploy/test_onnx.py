@@ -1,0 +1,169 @@
+"""ONNX export of the actor and the onnxruntime controller (``wam.deploy.export``,
+``wam.deploy.onnx_policy``)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("onnx")
+pytest.importorskip("onnxruntime")
+
+from omegaconf import OmegaConf  # noqa: E402
+
+from wam.agents.factory import env_kwargs  # noqa: E402
+from wam.config import validate  # noqa: E402
+from wam.deploy import HoldingController  # noqa: E402
+from wam.deploy.__main__ import main as deploy_main  # noqa: E402
+from wam.deploy.export import export_onnx  # noqa: E402
+from wam.deploy.onnx_policy import FORMAT, METADATA_KEY, OnnxPolicy, parse_metadata  # noqa: E402
+from wam.envs.holding import HoldingEnv  # noqa: E402
+from wam.sim.baxter import TORSO_HEIGHT  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+SHIPPED = {
+    "upright": REPO / "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0",
+    "horizontal": REPO / "reports/runs/horizontal/horizontal-standard-wl-sigma0.0/seed=0",
+}
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """The two shipped policies exported once to ONNX."""
+    root = tmp_path_factory.mktemp("onnx")
+    return {name: _export(run, root / f"{name}.onnx") for name, run in SHIPPED.items()}
+
+
+def _export(run: Path, out: Path) -> Path:
+    export_onnx(run, out)
+    return out
+
+
+def _sim_inputs(env: HoldingEnv) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Joint angles and keypoints in Baxter's base frame, as a real system would measure."""
+    scene = env.unwrapped.scene
+    return scene.arm_qpos(), {k: v - np.array([0.0, 0.0, TORSO_HEIGHT])
+                              for k, v in scene.humanoid_keypoints().items()}
+
+
+@pytest.mark.parametrize("name", list(SHIPPED))
+def test_onnx_and_torch_controllers_agree_over_whole_episodes(exported: dict[str, Path],
+                                                             name: str) -> None:
+    """Same joint targets (<= 1e-5 rad) at every step of three whole episodes; the env is
+    driven by the torch controller's targets, both controllers see the same inputs."""
+    run = SHIPPED[name]
+    cfg = validate(OmegaConf.load(run / "config.yaml"))
+    torch_ctrl = HoldingController.load(run)
+    onnx_ctrl = HoldingController.load(exported[name])
+    assert (onnx_ctrl.scenario, onnx_ctrl.obs_mode, onnx_ctrl.action_scale,
+            onnx_ctrl.laplacian_graph) == (torch_ctrl.scenario, torch_ctrl.obs_mode,
+                                           torch_ctrl.action_scale, torch_ctrl.laplacian_graph)
+    assert onnx_ctrl.model.settings["max_steps"] == int(cfg.env.max_steps)
+    env = HoldingEnv(**env_kwargs(cfg))
+    scale, worst, steps = float(cfg.env.action_scale), 0.0, 0
+    for seed in range(3):
+        env.reset(seed=seed)
+        torch_ctrl.reset()
+        onnx_ctrl.reset()
+        terminated = False
+        while not terminated:
+            q, skeleton = _sim_inputs(env)
+            expected = torch_ctrl.step_array(q, skeleton)
+            got = onnx_ctrl.step_array(q, skeleton)
+            worst = max(worst, float(np.abs(got - expected).max()))
+            steps += 1
+            _, _, terminated, _, _ = env.step(np.clip((expected - q) / scale, -1.0, 1.0))
+    assert steps == 3 * int(cfg.env.max_steps)
+    assert worst <= 1e-5
+
+
+def test_onnx_state_carries_over_and_reset_clears_it(exported: dict[str, Path]) -> None:
+    """The LSTM state is an explicit input: a second step with the same inputs differs from
+    the first, and after ``reset`` the first step's targets come back exactly."""
+    ctrl = HoldingController.load(exported["upright"])
+    env = HoldingEnv()
+    env.reset(seed=1)
+    q, skeleton = _sim_inputs(env)
+    first = ctrl.step_array(q, skeleton)
+    second = ctrl.step_array(q, skeleton)
+    assert np.abs(second - first).max() > 1e-6
+    ctrl.reset()
+    np.testing.assert_array_equal(ctrl.step_array(q, skeleton), first)
+
+
+def test_onnx_controller_does_not_import_torch(exported: dict[str, Path]) -> None:
+    """Loading and stepping an .onnx policy works in a process where torch never loads."""
+    code = (
+        "import sys, json\n"
+        "from wam.deploy import HoldingController\n"
+        "from wam.envs.holding import HoldingEnv\n"
+        "from wam.sim.baxter import TORSO_HEIGHT\n"
+        "env = HoldingEnv(); env.reset(seed=0)\n"
+        "sk = {k: (v - [0, 0, TORSO_HEIGHT]).tolist() for k, v in "
+        "env.scene.humanoid_keypoints().items()}\n"
+        f"c = HoldingController.load({str(exported['upright'])!r})\n"
+        "t = c.step(env.scene.arm_qpos().tolist(), sk)\n"
+        "print(json.dumps({'torch': 'torch' in sys.modules, 'n': len(t)}))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=REPO, env={**os.environ, "MUJOCO_GL": "egl"}, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout.strip().splitlines()[-1]) == {"torch": False, "n": 14}
+
+
+def test_metadata_carries_the_settings(exported: dict[str, Path]) -> None:
+    import onnx
+
+    model = onnx.load(str(exported["horizontal"]))
+    meta = json.loads({p.key: p.value for p in model.metadata_props}[METADATA_KEY])
+    cfg = validate(OmegaConf.load(SHIPPED["horizontal"] / "config.yaml"))
+    assert meta["format"] == FORMAT
+    assert (meta["scenario"], meta["obs"], meta["action_scale"], meta["laplacian_graph"],
+            meta["max_steps"]) == ("horizontal", "wl", float(cfg.env.action_scale),
+                                   str(cfg.env.laplacian_graph), int(cfg.env.max_steps))
+    assert meta["inputs"] == ["laplacian", "writhe"]
+    assert [i.name for i in model.graph.input] == ["laplacian", "writhe", "h", "c"]
+    assert [o.name for o in model.graph.output] == ["action", "h_out", "c_out"]
+
+
+@pytest.mark.parametrize(("meta", "message"), [
+    ({}, "has no 'wam' metadata"),
+    ({METADATA_KEY: "{not json"}, "is not JSON"),
+    ({METADATA_KEY: json.dumps({"format": FORMAT + 1})}, "format=2 is not supported"),
+    ({METADATA_KEY: json.dumps({"format": FORMAT, "scenario": "upright"})}, "misses 'obs'"),
+])
+def test_bad_metadata_is_rejected(meta: dict[str, str], message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        parse_metadata(meta, "x.onnx")
+
+
+def test_onnx_policy_refuses_stochastic_actions(exported: dict[str, Path]) -> None:
+    policy = OnnxPolicy(exported["upright"])
+    obs = {k: np.zeros(s.shape, np.float32) for k, s in policy.observation_space.spaces.items()}
+    with pytest.raises(ValueError, match="deterministic=False"):
+        policy.predict(obs, deterministic=False)
+
+
+def test_onnx_load_rejects_a_config(exported: dict[str, Path]) -> None:
+    with pytest.raises(ValueError, match="carries its own settings"):
+        HoldingController.load(exported["upright"], SHIPPED["upright"] / "config.yaml")
+
+
+def test_export_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The CLI writes the file; a bad --out or a missing run is one error line, exit 2, no
+    file written."""
+    out = tmp_path / "p.onnx"
+    assert deploy_main(["export", "--policy", str(SHIPPED["upright"]), "--out", str(out)]) == 0
+    assert out.is_file() and "exported" in capsys.readouterr().out
+    assert deploy_main(["export", "--policy", str(SHIPPED["upright"]),
+                        "--out", str(tmp_path / "p.txt")]) == 2
+    assert capsys.readouterr().err.startswith("error: --out=")
+    assert deploy_main(["export", "--policy", str(tmp_path / "nope"),
+                        "--out", str(tmp_path / "q.onnx")]) == 2
+    assert capsys.readouterr().err.startswith("error: cannot export the policy")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.onnx"]
