@@ -24,6 +24,9 @@ hold_keeping: true
 # transport_drag, transport_lift (default self-support), transport_lift-full (self-support 0)
 # or transport_lift-ss<percent> (any other share); the displacement plot is eval/<stem>.png
 frames: true
+# record the first body's first episode (hold, release, transport) as eval/videos/<stem>.mp4
+# and a looping .gif (wam/video.py; needs the video extra and offscreen OpenGL)
+video: false
 
 defaults:
   - _self_

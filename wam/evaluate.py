@@ -8,6 +8,8 @@ Protocols (all with the deterministic policy, 10 steps, random placement in the 
 - ``floating``: the fixed, tilted humanoid, same protocol.
 - ``noise`` (Fig. 8): σ ∈ ``sigmas`` on the standard body, Γ after every step.
 - ``pictures``: Fig. 4 matrices of one episode and rendered final holds (Fig. 7).
+- ``video``: the pictures' episodes as MP4 + looping GIF, ``eval/videos/`` (``wam.video``);
+  not in the default list: ``"protocols=[video]"``.
 Results go to ``<run_dir>/eval/`` (written atomically); ``run_dir`` may also be a folder of runs
 (every complete run below it is evaluated). Seeds are fixed, so results are deterministic.
 """
@@ -34,7 +36,7 @@ from wam.envs.holding import HoldingEnv
 from wam.provenance import git_commit, machine, write_atomic, write_json
 from wam.sim.motion import MotionParams
 
-PROTOCOLS = ("success", "floating", "noise", "pictures")
+PROTOCOLS = ("success", "floating", "noise", "pictures", "video")
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
 
 
@@ -156,11 +158,16 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
     if "noise" in protocols and cfg.scenario.name == "upright":
         _write_csv(out / "noise.csv", noise_protocol(cfg, model, list(ecfg.sigmas),
                                                      ecfg.episodes, ecfg.n_envs))
+    shown = dict(conditions)
+    if cfg.scenario.name == "upright":
+        shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
     if "pictures" in protocols:
-        shown = dict(conditions)
-        if cfg.scenario.name == "upright":
-            shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
         write_json(out / "holds.json", pictures(cfg, model, shown, out))
+    if "video" in protocols:
+        from wam.video import video_protocol
+
+        write_json(out / "videos.json", video_protocol(cfg, model, shown, out, PICTURE_SEED,
+                                                       {"offset": [0.0, 0.0]}))
     write_json(out / "meta.json", {
         "command": " ".join(["python -m wam.evaluate", *sys.argv[1:]]),
         "protocols": protocols, "batches": ecfg.batches, "episodes": ecfg.episodes,

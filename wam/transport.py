@@ -16,7 +16,8 @@ the first episode ``eval/<stem>_frames.png``, where ``<stem>`` is ``transport_<t
 drag and a lift at the default self-support, ``transport_lift-full`` at full weight and
 ``transport_lift-ss<percent>`` otherwise (see ``output_stem``), and prints, per body, the
 fraction of Γ-successful holds that also hold physically and the point-biserial correlation of
-final Γ_U with holding.
+final Γ_U with holding. ``video=true`` also records the first body's first episode (hold,
+release, transport) as ``eval/videos/<stem>.mp4`` and a looping ``.gif`` (``wam.video``).
 """
 
 from __future__ import annotations
@@ -122,11 +123,13 @@ def _transport(scene: TransportScene, task: str,
 
 def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episodes: int,
              lift_gravcomp: float, grab_frames: bool, hold_keeping: bool = True,
-             lift_self_support: float = LIFT_SELF_SUPPORT, lift_squeeze: float = LIFT_SQUEEZE
+             lift_self_support: float = LIFT_SELF_SUPPORT, lift_squeeze: float = LIFT_SQUEEZE,
+             video: Path | None = None
              ) -> tuple[list[dict[str, Any]], TransportTrace | None, list]:
     """Hold and transport ``episodes`` times with one body; returns the CSV rows, the first
     episode's trace and (when ``grab_frames``) its rendered frames. Episode ``k`` of a body
-    has a fixed seed (by preset, not by position in the list), as in ``wam.evaluate``."""
+    has a fixed seed (by preset, not by position in the list), as in ``wam.evaluate``.
+    ``video``: record the first episode (hold and transport) as ``<video>.mp4`` and ``.gif``."""
     from wam.agents.factory import env_kwargs
 
     kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"))
@@ -136,7 +139,15 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episode
     support = lift_self_support if task == "lift" else np.nan
     rows, first_trace, frames = [], None, []
     for k in range(episodes):
-        info = _hold(env, model, TRANSPORT_SEED + 1000 * list(PRESETS).index(body) + k)
+        seed = TRANSPORT_SEED + 1000 * list(PRESETS).index(body) + k
+        recorder = None
+        if video is not None and k == 0:
+            from wam.video import EpisodeVideo
+
+            recorder = EpisodeVideo(env, f"{task}, {body}", follow=True)
+            info = recorder.run_episode(model, seed)[3]
+        else:
+            info = _hold(env, model, seed)
         row: dict[str, Any] = {"task": task, "body": body, "episode": k,
                                "final_linking": float(info["linking"]),
                                "gamma_success": int(bool(info["success"])),
@@ -145,6 +156,8 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episode
             row.update(robot_displacement=np.nan, humanoid_displacement=np.nan, ratio=np.nan,
                        held=0)
             rows.append(row)
+            if recorder is not None:
+                recorder.finish(video)
             continue
         grabber = None
         if grab_frames and k == 0:
@@ -152,7 +165,13 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episode
                 grabber = _FrameGrabber(scene, FRAME_TIMES[task], task)
             except Exception as err:  # no OpenGL on this machine: keep the numbers
                 print(f"warning: cannot render frames: {err}", file=sys.stderr)
-        trace, result = _transport(scene, task, grabber, hold_keeping, lift_squeeze)
+        if recorder is not None:
+            recorder.start_phase(task)
+            with recorder.recording():
+                trace, result = _transport(scene, task, grabber, hold_keeping, lift_squeeze)
+            recorder.finish(video)
+        else:
+            trace, result = _transport(scene, task, grabber, hold_keeping, lift_squeeze)
         if grabber is not None:
             frames = grabber.frames
             grabber.close()
@@ -293,7 +312,10 @@ def transport_run(run_dir: Path, tcfg: DictConfig) -> pd.DataFrame:
                                             bool(tcfg.frames) and i == 0,
                                             bool(tcfg.hold_keeping),
                                             float(tcfg.lift_self_support),
-                                            float(tcfg.lift_squeeze))
+                                            float(tcfg.lift_squeeze),
+                                            out / "videos" / stem
+                                            if bool(tcfg.get("video", False)) and i == 0
+                                            else None)
         rows += body_rows
         if trace is not None:
             traces[body] = trace
@@ -336,6 +358,8 @@ def main(tcfg: DictConfig) -> None:
         check_lift_shares(float(tcfg.lift_gravcomp), float(tcfg.lift_self_support))
     except ValueError as err:
         _fail(str(err))
+    if not isinstance(tcfg.get("video", False), bool):
+        _fail(f"video={tcfg.video!r} is not allowed; allowed: true, false")
     if not 0.0 <= float(tcfg.lift_squeeze) <= 1.0:
         _fail(f"lift_squeeze={tcfg.lift_squeeze!r} out of range; allowed [0, 1]")
     run_dir = Path(str(tcfg.run_dir)) if tcfg.run_dir is not None else None
