@@ -42,7 +42,7 @@ def setup_key() -> str:
 
 def setup() -> Path:
     """Create and fill ``.venv`` unless it is current; returns its interpreter."""
-    if sys.version_info < (3, 11):
+    if sys.version_info < (3, 11):  # noqa: UP036 (this script may run on an older python3)
         sys.exit(f"error: python={sys.version.split()[0]} is too old; allowed: >= 3.11")
     python = venv_python()
     if STAMP.is_file() and STAMP.read_text().strip() == setup_key() and python.exists():
