@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch as th
 
 pytest.importorskip("onnx")
 pytest.importorskip("onnxruntime")
@@ -21,7 +22,7 @@ from wam.agents.factory import env_kwargs  # noqa: E402
 from wam.config import validate  # noqa: E402
 from wam.deploy import HoldingController  # noqa: E402
 from wam.deploy.__main__ import main as deploy_main  # noqa: E402
-from wam.deploy.export import export_onnx  # noqa: E402
+from wam.deploy.export import export_actor, export_onnx  # noqa: E402
 from wam.deploy.onnx_policy import FORMAT, METADATA_KEY, OnnxPolicy, parse_metadata  # noqa: E402
 from wam.envs.holding import HoldingEnv  # noqa: E402
 from wam.sim.baxter import TORSO_HEIGHT  # noqa: E402
@@ -167,3 +168,52 @@ def test_export_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
                         "--out", str(tmp_path / "q.onnx")]) == 2
     assert capsys.readouterr().err.startswith("error: cannot export the policy")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.onnx"]
+
+
+class _Normalised(th.nn.Module):
+    """A features extractor with a per-key observation normaliser held as buffers, in front
+    of the trained one (what an observation normaliser inside the extractor looks like)."""
+
+    def __init__(self, inner: th.nn.Module, shapes: dict[str, tuple[int, ...]]) -> None:
+        super().__init__()
+        self.inner = inner
+        gen = th.Generator().manual_seed(0)
+        for key, shape in shapes.items():
+            self.register_buffer(f"mean_{key}", 0.1 * th.randn(shape, generator=gen))
+            self.register_buffer(f"std_{key}", 0.5 + th.rand(shape, generator=gen))
+
+    def forward(self, obs: dict[str, th.Tensor]) -> th.Tensor:
+        return self.inner({k: (v - getattr(self, f"mean_{k}")) / getattr(self, f"std_{k}")
+                           for k, v in obs.items()})
+
+
+def test_preprocessing_inside_the_features_extractor_is_exported(tmp_path: Path) -> None:
+    """Buffers of the features extractor go into the graph: ONNX and ``predict`` agree over a
+    sequence of observations with the normaliser, and differ from the plain policy."""
+    torch_ctrl = HoldingController.load(SHIPPED["upright"])
+    policy = torch_ctrl.model.policy
+    shapes = {k: tuple(s.shape) for k, s in policy.observation_space.spaces.items()}
+    plain = policy.pi_features_extractor
+    wrapped = _Normalised(plain, shapes)
+    policy.features_extractor = policy.pi_features_extractor = wrapped
+    path = tmp_path / "norm.onnx"
+    export_actor(policy, {"scenario": "upright", "obs": "wl", "action_scale": 0.5,
+                          "laplacian_graph": "step", "max_steps": 10}, path)
+    onnx_policy = OnnxPolicy(path)
+    rng = np.random.default_rng(1)
+    state_t = state_o = None
+    worst = 0.0
+    for t in range(5):
+        obs = {k: rng.normal(0, 0.3, s).astype(np.float32) for k, s in shapes.items()}
+        start = np.array([t == 0])
+        a_t, state_t = torch_ctrl.model.predict(obs, state=state_t, episode_start=start,
+                                                deterministic=True)
+        a_o, state_o = onnx_policy.predict(obs, state=state_o, episode_start=start)
+        worst = max(worst, float(np.abs(a_t - a_o).max()))
+        policy.features_extractor = policy.pi_features_extractor = plain
+        a_plain, _ = torch_ctrl.model.predict(obs, state=None, episode_start=np.array([True]),
+                                              deterministic=True)
+        policy.features_extractor = policy.pi_features_extractor = wrapped
+        if t == 0:
+            assert np.abs(a_plain - a_t).max() > 1e-3
+    assert worst <= 1e-5

@@ -75,12 +75,28 @@ def export_onnx(policy_path: str | Path, out: str | Path,
     Returns:
         The metadata written (see ``wam.deploy.onnx_policy``).
     """
-    import onnx
-
     zip_path, config = _resolve_paths(policy_path, config_path)
     ctrl = HoldingController.load(policy_path, config_path)
     cfg = load_run_config(config)
-    policy = ctrl.model.policy
+    settings = {"scenario": ctrl.scenario, "obs": ctrl.obs_mode,
+                "action_scale": ctrl.action_scale, "laplacian_graph": ctrl.laplacian_graph,
+                "max_steps": int(cfg.env.max_steps), "source": str(zip_path)}
+    return export_actor(ctrl.model.policy, settings, Path(out))
+
+
+def export_actor(policy: Any, settings: dict[str, Any], out: Path) -> dict[str, Any]:
+    """Export a recurrent policy's deterministic actor with ``settings`` as its metadata.
+
+    Args:
+        policy: a ``RecurrentActorCriticPolicy`` with a ``spaces.Dict`` observation space.
+        settings: the ``SETTINGS`` fields (and any extra ones, e.g. ``source``).
+        out: the ``.onnx`` file (written via a temporary file, fsynced, renamed).
+
+    Returns:
+        The metadata written (``settings`` plus format, inputs and LSTM size).
+    """
+    import onnx
+
     policy.set_training_mode(False)
     space = policy.observation_space.spaces
     keys = sorted(space)
@@ -95,16 +111,13 @@ def export_onnx(policy_path: str | Path, out: str | Path,
                        input_names=[*keys, *STATE_INPUTS],
                        output_names=[ACTION_OUTPUT, *STATE_OUTPUTS], opset_version=OPSET)
     model = onnx.load_from_string(buf.getvalue())
-    meta = {"format": FORMAT, "scenario": ctrl.scenario, "obs": ctrl.obs_mode,
-            "action_scale": ctrl.action_scale, "laplacian_graph": ctrl.laplacian_graph,
-            "max_steps": int(cfg.env.max_steps), "inputs": keys,
-            "lstm_layers": lstm.num_layers, "lstm_hidden": lstm.hidden_size,
-            "source": str(zip_path)}
+    meta = {"format": FORMAT, **settings, "inputs": keys, "lstm_layers": lstm.num_layers,
+            "lstm_hidden": lstm.hidden_size}
     entry = model.metadata_props.add()
     entry.key, entry.value = METADATA_KEY, json.dumps(meta)
     model.producer_name = "wam"
     onnx.checker.check_model(model)
-    _write_bytes_atomic(Path(out), model.SerializeToString())
+    _write_bytes_atomic(out, model.SerializeToString())
     return meta
 
 
