@@ -10,6 +10,8 @@ Protocols (all with the deterministic policy, 10 steps, random placement in the 
 - ``pictures``: Fig. 4 matrices of one episode and rendered final holds (Fig. 7).
 - ``generalization``: the grid of ``conf/generalization/`` with the open-loop and shuffled
   controls (``wam.generalization``), and the scripted hold's Γ per condition.
+- ``video``: the pictures' episodes as MP4 + looping GIF, ``eval/videos/`` (``wam.video``);
+  not in the default list: ``"protocols=[video]"``.
 Every protocol but ``generalization`` runs the paper's test domain whatever the run was trained
 on (placement in the square and wave phase only).
 Results go to ``<run_dir>/eval/`` (written atomically); ``run_dir`` may also be a folder of runs
@@ -42,7 +44,7 @@ from wam.generalization import generalization_protocol, load_grid, reachable
 from wam.provenance import git_commit, machine
 from wam.sim.motion import MotionParams
 
-PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization")
+PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization", "video")
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
 
 
@@ -172,11 +174,16 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
             cfg, model, grid, int(g.episodes), int(g.control_episodes), ecfg.n_envs,
             bool(g.get("controls", True))))
         _write_csv(out / "reachable.csv", reachable(cfg, grid))
+    shown = dict(conditions)
+    if cfg.scenario.name == "upright":
+        shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
     if "pictures" in protocols:
-        shown = dict(conditions)
-        if cfg.scenario.name == "upright":
-            shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
         atomic_write_json(out / "holds.json", pictures(cfg, model, shown, out))
+    if "video" in protocols:
+        from wam.video import video_protocol
+
+        atomic_write_json(out / "videos.json", video_protocol(cfg, model, shown, out,
+                                                              PICTURE_SEED, {"offset": [0.0, 0.0]}))
     atomic_write_json(out / "meta.json", {
         "command": " ".join(["python -m wam.evaluate", *sys.argv[1:]]),
         "protocols": protocols, "batches": ecfg.batches, "episodes": ecfg.episodes,
