@@ -29,7 +29,7 @@ from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs, make_vec_env
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
-from wam.config import load_run_config
+from wam.agents.storage import PolicyFileError, load_run_policy
 from wam.envs.holding import HoldingEnv
 from wam.provenance import git_commit, machine, write_atomic, write_json
 from wam.sim.motion import MotionParams
@@ -46,10 +46,9 @@ def find_runs(path: Path) -> list[Path]:
 
 
 def load_run(run_dir: Path) -> tuple[DictConfig, RecurrentPPO]:
-    """The validated config and the final policy of a run."""
-    cfg = load_run_config(run_dir / "config.yaml")
-    model = RecurrentPPO.load(run_dir / "final_model.zip", device="cpu")
-    return cfg, model
+    """The validated config and the final policy of a run, loaded weights-only
+    (``wam.agents.storage``; ``PolicyFileError`` for a file that cannot be)."""
+    return load_run_policy(run_dir)
 
 
 def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, first_seed: int,
@@ -193,7 +192,11 @@ def main(ecfg: DictConfig) -> None:
         sys.exit(2)
     for run in runs:
         t = time.perf_counter()
-        out = evaluate_run(run, ecfg)
+        try:
+            out = evaluate_run(run, ecfg)
+        except PolicyFileError as err:
+            print(f"error: cannot load the policy: {err}", file=sys.stderr)
+            sys.exit(2)
         print(f"evaluated {run} in {time.perf_counter() - t:.0f} s -> {out}")
 
 

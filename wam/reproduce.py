@@ -27,6 +27,8 @@ from wam.provenance import git_commit, machine, write_json
 ROOT = Path(__file__).resolve().parent.parent
 REPORTS = ROOT / "reports"
 PUBLISHED = REPORTS / "runs"
+MANIFEST = REPORTS / "policies.json"
+"""SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
 EVAL_RUNS = ("ablation/upright-standard-wl-sigma0.0/seed=0",
              "horizontal/horizontal-standard-wl-sigma0.0/seed=0")
 EXPERIMENTS = ("ablation", "horizontal")
@@ -97,7 +99,10 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
     _run("calibrate", ["-m", "wam.calibrate", "--out", str(out)], timings)
     report_runs = runs
     if preset == "full":
+        from wam.agents.storage import write_manifest  # torch: only where needed
+
         publish(runs, PUBLISHED)
+        write_manifest(MANIFEST, PUBLISHED, ROOT)
         report_runs = PUBLISHED
         write_json(out / "reproduction.json", {
             "stages": timings, "note": f"`python -m wam.reproduce` at {commit} on "
@@ -120,6 +125,17 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         runs = Path(tmp) / "runs"
         shutil.copytree(PUBLISHED, runs)
+        from wam.agents.storage import check_manifest  # torch: only where needed
+
+        try:
+            problems = check_manifest(MANIFEST, ROOT, runs, PUBLISHED)
+        except ValueError as err:
+            problems = [str(err)]
+        if problems:
+            more = f" (+{len(problems) - 1} more)" if len(problems) > 1 else ""
+            print(f"error: shipped policy does not match {MANIFEST.relative_to(ROOT)}: "
+                  f"{problems[0]}{more}", file=sys.stderr)
+            return 2
         for rel in EVAL_RUNS:
             if (runs / rel / "final_model.zip").exists():
                 shutil.rmtree(runs / rel / "eval")

@@ -20,12 +20,12 @@ import hydra
 import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
-from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from wam.agents.callbacks import EPISODE_FIELDS, EVAL_FIELDS, TrainingMonitor, truncate_csv
 from wam.agents.factory import build_model, env_kwargs, make_vec_env
 from wam.agents.rollout import run_episodes
+from wam.agents.storage import PolicyFileError, checkpoint_timesteps, load_model
 from wam.config import ConfigError, register_configs, run_name, validate
 from wam.envs.holding import HoldingEnv
 from wam.provenance import git_commit, machine, versions, write_atomic, write_json
@@ -87,7 +87,8 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
     torch.set_num_threads(int(cfg.train.torch_threads))
     venv = make_vec_env(kwargs, cfg.algo.n_envs, seed * 100_003 + done, cfg.algo.vec_env)
     if resume:
-        model = RecurrentPPO.load(resume[0], env=venv, device="cpu")
+        model = load_model(cfg, resume[0], venv, str(run_dir / "tb"), optimizer=True,
+                           num_timesteps=checkpoint_timesteps(resume[1]))
         for name, fields in (("episodes.csv", EPISODE_FIELDS), ("online_eval.csv", EVAL_FIELDS)):
             truncate_csv(run_dir / name, fields, done)
         print(f"resuming {run_dir} from episode {done}")
@@ -156,7 +157,12 @@ def main(cfg: DictConfig) -> None:
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)
-    if train(cfg) is None:
+    try:
+        summary = train(cfg)
+    except PolicyFileError as err:
+        print(f"error: cannot resume: {err}", file=sys.stderr)
+        sys.exit(2)
+    if summary is None:
         sys.exit(130)
 
 

@@ -345,7 +345,12 @@ def main(tcfg: DictConfig) -> None:
               f"final_model.zip); train first: python -m wam.run")
     assert run_dir is not None
     t0 = time.perf_counter()
-    frame = transport_run(run_dir, tcfg)
+    from wam.agents.storage import PolicyFileError
+
+    try:
+        frame = transport_run(run_dir, tcfg)
+    except PolicyFileError as err:
+        _fail(f"cannot load the policy: {err}")
     for line in summarize(frame):
         print(line)
     load = (f" (self-support {float(tcfg.lift_self_support):g}, gravcomp "

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 from sb3_contrib import RecurrentPPO
 
+from wam.agents.storage import load_model
 from wam.config import load_run_config
 from wam.envs import representation
 from wam.envs.holding import OBS_MODES, SHAPES, check_policy_settings
@@ -237,7 +238,7 @@ class HoldingController:
         config is ``config_path`` or the ``config.yaml`` beside it."""
         zip_path, config = _resolve_paths(policy_path, config_path)
         cfg = load_run_config(config)
-        model = RecurrentPPO.load(zip_path, device="cpu")
+        model = load_model(cfg, zip_path)
         return cls(model, str(cfg.scenario.name), str(cfg.obs.name), float(cfg.env.action_scale),
                    str(cfg.env.laplacian_graph))
 

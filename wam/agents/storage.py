@@ -1,0 +1,316 @@
+"""Load saved policies without executing anything from the file: weights only.
+
+A saved model is SB3's zip (``model.save``): a ``data`` entry (JSON whose values are
+cloudpickled objects: unpickling it runs whatever code the file's author chose),
+``policy.pth`` and ``policy.optimizer.pth`` (``torch.save`` state dicts), and version files.
+Nothing here reads ``data``: the model is rebuilt from the run's own ``config.yaml`` (plain
+YAML, validated by the schema) with ``wam.agents.factory.build_model`` and the weights are read
+from ``policy.pth`` with ``torch.load(weights_only=True)`` (tensors and plain containers only)
+into it with ``load_state_dict(strict=True)``; a resume also restores the optimizer state that
+way and takes its step count from the checkpoint's ``state.json``. A file that cannot be loaded
+like this raises ``PolicyFileError`` (a ``ValueError``) with a one-line reason.
+
+Shipped policies are also pinned by SHA-256 in a manifest (``reports/policies.json``, see
+``check_manifest``), so a swapped file is refused before it is evaluated.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import zipfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import torch
+from omegaconf import DictConfig
+from sb3_contrib import RecurrentPPO
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
+
+POLICY_MEMBER = "policy.pth"
+OPTIMIZER_MEMBER = "policy.optimizer.pth"
+MAX_MEMBER_BYTES = 64 * 2**20
+"""Largest uncompressed ``.pth`` entry read (the paper's policy is ~1 MB, its Adam state ~2 MB);
+a bigger entry is refused before it is decompressed (zip bombs)."""
+MODEL_FILE = "final_model.zip"
+MANIFEST_FIELDS = ("name", "run_dir", "sha256", "scenario", "obs")
+"""Fields every record of the shipped-policy manifest has; records may carry more."""
+
+
+class PolicyFileError(ValueError):
+    """A policy file that cannot be loaded weights-only (one-line reason)."""
+
+
+def read_member(zip_path: str | Path, member: str) -> Any:
+    """The object ``torch.save`` wrote to entry ``member`` of the zip, loaded weights-only.
+
+    Args:
+        zip_path: an SB3 model zip.
+        member: the entry name, e.g. ``policy.pth``.
+
+    Returns:
+        The loaded object (a state dict: tensors in plain containers).
+
+    Raises:
+        PolicyFileError: not a zip, no such entry, too large, or not loadable weights-only.
+    """
+    try:
+        with zipfile.ZipFile(zip_path) as archive:
+            try:
+                info = archive.getinfo(member)
+            except KeyError:
+                raise PolicyFileError(f"{zip_path}: no {member} entry; allowed: a model saved "
+                                      f"by wam (SB3 zip with {POLICY_MEMBER})") from None
+            if info.file_size > MAX_MEMBER_BYTES:
+                raise PolicyFileError(f"{zip_path}: {member} is {info.file_size} bytes; "
+                                      f"allowed: at most {MAX_MEMBER_BYTES}")
+            raw = archive.read(info)
+    except (zipfile.BadZipFile, OSError) as err:
+        raise PolicyFileError(f"{zip_path}: not a readable zip ({err})") from None
+    try:
+        return torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)
+    except Exception as err:  # UnpicklingError, RuntimeError, EOFError...: never trusted
+        reason = " ".join(str(err).split())[:200]
+        raise PolicyFileError(f"{zip_path}: {member} is not a weights-only torch file "
+                              f"({type(err).__name__}: {reason})") from None
+
+
+def _state_dict(obj: Any, zip_path: str | Path, member: str) -> dict[str, torch.Tensor]:
+    """``obj`` checked to be a flat mapping of names to tensors."""
+    if not isinstance(obj, Mapping) or not all(
+            isinstance(k, str) and isinstance(v, torch.Tensor) for k, v in obj.items()):
+        raise PolicyFileError(f"{zip_path}: {member} is not a state dict of tensors")
+    return dict(obj)
+
+
+class _SpacesEnv(gym.Env):
+    """An env that only carries spaces: what ``build_model`` needs to size the network."""
+
+    def __init__(self, observation_space: gym.Space, action_space: gym.Space) -> None:
+        self.observation_space, self.action_space = observation_space, action_space
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> Any:
+        raise RuntimeError("a loaded policy's placeholder env cannot be stepped")
+
+    def step(self, action: Any) -> Any:
+        raise RuntimeError("a loaded policy's placeholder env cannot be stepped")
+
+
+def spaces_venv(cfg: DictConfig) -> VecEnv:
+    """``cfg.algo.n_envs`` placeholder envs with the spaces of ``HoldingEnv`` for ``cfg``.
+
+    Args:
+        cfg: a validated run config.
+
+    Returns:
+        A ``DummyVecEnv`` that can size a model but not be stepped.
+    """
+    from wam.agents.factory import env_kwargs
+    from wam.envs.holding import HoldingEnv
+
+    env = HoldingEnv(**env_kwargs(cfg))
+    obs_space, act_space = env.observation_space, env.action_space
+    env.close()
+    return DummyVecEnv([lambda: _SpacesEnv(obs_space, act_space)] * int(cfg.algo.n_envs))
+
+
+def load_model(cfg: DictConfig, zip_path: str | Path, venv: VecEnv | None = None,
+               tensorboard_log: str | None = None, *, optimizer: bool = False,
+               num_timesteps: int = 0) -> RecurrentPPO:
+    """The model of ``cfg`` with the weights of ``zip_path``, never unpickling its ``data``.
+
+    Args:
+        cfg: the run's validated config (the architecture comes from it, via ``build_model``).
+        zip_path: an SB3 zip written by ``model.save``.
+        venv: the env to train on (resume); ``None`` gives placeholder envs (predict only).
+        tensorboard_log: as for ``build_model``.
+        optimizer: also restore the optimizer state (``policy.optimizer.pth``), for a resume.
+        num_timesteps: the step count the weights belong to (a resume continues from it, so the
+            learning-rate schedule goes on where it was).
+
+    Returns:
+        The ``RecurrentPPO`` model.
+
+    Raises:
+        PolicyFileError: the file is not loadable weights-only or does not fit ``cfg``.
+    """
+    from wam.agents.factory import build_model
+
+    params = _state_dict(read_member(zip_path, POLICY_MEMBER), zip_path, POLICY_MEMBER)
+    opt_state = read_member(zip_path, OPTIMIZER_MEMBER) if optimizer else None
+    model = build_model(cfg, venv if venv is not None else spaces_venv(cfg), tensorboard_log)
+    try:
+        model.policy.load_state_dict(params, strict=True)
+    except RuntimeError as err:
+        reason = " ".join(str(err).split())[:300]
+        raise PolicyFileError(f"{zip_path}: its weights do not fit the network of its "
+                              f"config.yaml ({reason})") from None
+    if opt_state is not None:
+        try:
+            model.policy.optimizer.load_state_dict(opt_state)
+        except (ValueError, KeyError, TypeError, RuntimeError) as err:
+            raise PolicyFileError(f"{zip_path}: {OPTIMIZER_MEMBER} does not fit the optimizer "
+                                  f"({' '.join(str(err).split())[:200]})") from None
+    model.num_timesteps = int(num_timesteps)
+    return model
+
+
+def checkpoint_timesteps(state: Mapping[str, Any]) -> int:
+    """The step count a checkpoint's weights belong to, from its ``state.json`` content.
+
+    Args:
+        state: the parsed ``checkpoints/state.json`` (written by ``save_checkpoint``).
+
+    Returns:
+        ``state["timesteps"]``.
+
+    Raises:
+        PolicyFileError: missing or not a non-negative integer.
+    """
+    value = state.get("timesteps")
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise PolicyFileError(f"checkpoints/state.json: timesteps={value!r}; allowed: an "
+                              f"integer >= 0")
+    return value
+
+
+def load_run_policy(run_dir: str | Path) -> tuple[DictConfig, RecurrentPPO]:
+    """The validated config and the final policy of a complete run, weights-only.
+
+    Args:
+        run_dir: a run folder with ``config.yaml`` and ``final_model.zip``.
+
+    Returns:
+        ``(cfg, model)``.
+
+    Raises:
+        PolicyFileError: the policy cannot be loaded weights-only.
+    """
+    from wam.config import load_run_config
+
+    run_dir = Path(run_dir)
+    cfg = load_run_config(run_dir / "config.yaml")
+    return cfg, load_model(cfg, run_dir / MODEL_FILE)
+
+
+def sha256_file(path: str | Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    digest = hashlib.sha256()
+    with Path(path).open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def read_manifest(path: str | Path) -> list[dict[str, Any]]:
+    """The records of a shipped-policy manifest (``{"policies": [record, ...]}``).
+
+    Args:
+        path: the manifest JSON.
+
+    Returns:
+        The records; each has at least ``MANIFEST_FIELDS`` (extra fields are kept).
+
+    Raises:
+        ValueError: malformed manifest (one line).
+    """
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ValueError(f"{path}: cannot read the policy manifest ({err})") from None
+    records = data.get("policies") if isinstance(data, dict) else None
+    if not isinstance(records, list):
+        raise ValueError(f"{path}: expected {{\"policies\": [...]}}")
+    for i, record in enumerate(records):
+        missing = [f for f in MANIFEST_FIELDS if not isinstance(record, dict) or f not in record]
+        if missing:
+            raise ValueError(f"{path}: policies[{i}] lacks {missing[0]!r}; required: "
+                             f"{', '.join(MANIFEST_FIELDS)}")
+    return records
+
+
+def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[str, Any]:
+    """The manifest record of a shipped run: its folder (relative to ``root``), the SHA-256 of
+    its ``final_model.zip`` and the scenario and observation of its ``config.yaml``.
+
+    Args:
+        run_dir: the run folder (below ``root``).
+        root: the folder record paths are relative to (the repository).
+        name: the record's name.
+
+    Returns:
+        A record with ``MANIFEST_FIELDS``.
+    """
+    from wam.config import load_run_config
+
+    run_dir = Path(run_dir)
+    cfg = load_run_config(run_dir / "config.yaml")
+    return {"name": name, "run_dir": run_dir.resolve().relative_to(Path(root).resolve()).as_posix(),
+            "sha256": sha256_file(run_dir / MODEL_FILE), "scenario": str(cfg.scenario.name),
+            "obs": str(cfg.obs.name)}
+
+
+def write_manifest(path: str | Path, runs: str | Path, root: str | Path) -> list[dict[str, Any]]:
+    """Pin every ``final_model.zip`` below ``runs`` in the manifest ``path`` (atomically).
+
+    Args:
+        path: the manifest JSON to write.
+        runs: the shipped runs folder; a record's name is its run folder relative to it.
+        root: the folder record paths are relative to.
+
+    Returns:
+        The records written.
+    """
+    from wam.provenance import write_json
+
+    runs = Path(runs)
+    records = [manifest_record(z.parent, root, z.parent.relative_to(runs).as_posix())
+               for z in sorted(runs.rglob(MODEL_FILE))]
+    write_json(Path(path), {"policies": records})
+    return records
+
+
+def check_manifest(path: str | Path, root: str | Path, runs: str | Path | None = None,
+                   published: str | Path | None = None) -> list[str]:
+    """Problems of the policies below ``runs`` against the manifest (empty list: all match).
+
+    Every ``final_model.zip`` below ``runs`` must be listed and match its SHA-256; every listed
+    policy must exist. Records name their run folder relative to ``root`` (the repository); when
+    the shipped folder ``published`` was copied to ``runs``, pass both and records under
+    ``published`` are looked up in the copy.
+
+    Args:
+        path: the manifest JSON.
+        root: the folder record paths are relative to.
+        runs: the folder to check (default: ``published``, or ``root``).
+        published: the shipped runs folder ``runs`` is a copy of.
+
+    Returns:
+        One line per problem.
+    """
+    root = Path(root)
+    published = Path(published) if published is not None else None
+    runs = Path(runs) if runs is not None else (published or root)
+    problems, listed = [], set()
+    for record in read_manifest(path):
+        where = root / record["run_dir"]
+        if published is not None:
+            try:
+                where = runs / where.resolve().relative_to(published.resolve())
+            except ValueError:
+                problems.append(f"{record['name']}: {record['run_dir']} is not below {published}")
+                continue
+        zip_path = where / MODEL_FILE
+        listed.add(zip_path.resolve())
+        if not zip_path.is_file():
+            problems.append(f"{record['name']}: {zip_path} is missing")
+        elif (digest := sha256_file(zip_path)) != record["sha256"]:
+            problems.append(f"{record['name']}: {zip_path} has sha256 {digest}, the manifest "
+                            f"pins {record['sha256']}")
+    for zip_path in sorted(runs.rglob(MODEL_FILE)):
+        if zip_path.resolve() not in listed:
+            problems.append(f"{zip_path} is not in the manifest {path}")
+    return problems
