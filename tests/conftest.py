@@ -43,10 +43,12 @@ def wam_command(module: str, *args: str) -> list[str]:
     return [sys.executable, "-m", f"wam.{module}", *args]
 
 
-def run_cli(module: str, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    """Run ``python -m wam.<module>`` from the repository root and capture its output."""
+def run_cli(module: str, *args: str, timeout: float = 300,
+            input: str | None = None) -> subprocess.CompletedProcess:
+    """Run ``python -m wam.<module>`` from the repository root and capture its output
+    (``input``: the text fed to its stdin)."""
     return subprocess.run(wam_command(module, *args), cwd=REPO_ROOT, env=subprocess_env(),
-                          capture_output=True, text=True, timeout=timeout)
+                          capture_output=True, text=True, timeout=timeout, input=input)
 
 
 @pytest.fixture(scope="session")

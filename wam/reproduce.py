@@ -133,7 +133,8 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
             problems = [str(err)]
         if problems:
             more = f" (+{len(problems) - 1} more)" if len(problems) > 1 else ""
-            print(f"error: shipped policy does not match {MANIFEST.relative_to(ROOT)}: "
+            shown = MANIFEST.relative_to(ROOT) if MANIFEST.is_relative_to(ROOT) else MANIFEST
+            print(f"error: shipped policy does not match {shown}: "
                   f"{problems[0]}{more}", file=sys.stderr)
             return 2
         for rel in EVAL_RUNS:

@@ -252,7 +252,7 @@ def test_load_paths(runs: dict[str, Path], tmp_path: Path) -> None:
     assert ctrl.obs_mode == "w"
     shutil.copy(runs["w"] / "config.yaml", tmp_path / "config.yaml")
     assert HoldingController.load(zip_only).obs_mode == "w"
-    with pytest.raises(ValueError, match="observes"):
+    with pytest.raises(ValueError, match="do not fit the network"):
         HoldingController.load(zip_only, runs["pos"] / "config.yaml")
     with pytest.raises(FileNotFoundError):
         HoldingController.load(tmp_path / "missing.zip")

@@ -19,6 +19,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import warnings
 import zipfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -71,7 +72,9 @@ def read_member(zip_path: str | Path, member: str) -> Any:
     except (zipfile.BadZipFile, OSError) as err:
         raise PolicyFileError(f"{zip_path}: not a readable zip ({err})") from None
     try:
-        return torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)
+        with warnings.catch_warnings():  # torch's pickle-protocol notes: the error says it all
+            warnings.simplefilter("ignore")
+            return torch.load(io.BytesIO(raw), map_location="cpu", weights_only=True)
     except Exception as err:  # UnpicklingError, RuntimeError, EOFError...: never trusted
         reason = " ".join(str(err).split())[:200]
         raise PolicyFileError(f"{zip_path}: {member} is not a weights-only torch file "
