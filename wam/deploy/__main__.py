@@ -3,26 +3,44 @@
 Each stdin line is ``{"joint_angles": {...} or [...14], "skeleton": {"neck": [x, y, z], ...}}``
 (keypoints in Baxter's base frame, metres), optionally with ``"reset": true`` to start a new
 episode with that step. Each good line gives one stdout line ``{"joint_targets": {...}}``
-(flushed); a bad line gives ``error: line N: <reason>`` on stderr and the stream goes on. Blank
-lines are skipped. Exit code at EOF: 0 if some line succeeded (or there was none), 1 if every
-line failed; 2 for bad arguments or a policy that cannot be loaded.
+(flushed); a bad line gives ``error: line N: <reason>`` on stderr and the stream goes on —
+whatever the line holds (invalid UTF-8, a 400-digit number, an implausible skeleton: see
+``wam.deploy.plausibility``). Stdin is read as bytes and decoded line by line, so one bad line
+never costs the others. Blank lines are skipped. Exit code at EOF: 0 if some line succeeded (or
+there was none), 1 if every line failed; 2 for bad arguments or a policy that cannot be loaded;
+141 when the reader of stdout goes away (``| head -1``), silently. Torch runs on one thread (a
+single small LSTM step: more threads only add overhead).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import IO, Any
+
+import torch
 
 from wam.deploy.controller import HoldingController, check_names
 
 FIELDS = ("joint_angles", "skeleton", "reset")
+EXIT_BROKEN_PIPE = 141
+"""128 + SIGPIPE, what a shell reports for a writer whose reader has gone."""
 
 
 def _one_line(text: object) -> str:
     return " ".join(str(text).split())
+
+
+def _reason(error: Exception) -> str:
+    """One line for a failed request: the message, typed when it is not our ``ValueError``."""
+    if isinstance(error, UnicodeDecodeError):
+        return f"not UTF-8 ({_one_line(error)})"
+    if type(error) in (ValueError, RuntimeError) or error.__class__.__module__.startswith("wam"):
+        return _one_line(error)
+    return _one_line(f"{type(error).__name__}: {error}")[:500]
 
 
 def handle_line(controller: HoldingController, line: str) -> dict[str, Any]:
@@ -42,17 +60,21 @@ def handle_line(controller: HoldingController, line: str) -> dict[str, Any]:
     return {"joint_targets": targets}
 
 
-def serve(controller: HoldingController, lines: IO[str], out: IO[str], err: IO[str]) -> int:
-    """Answer every line of ``lines``; the exit code (see the module docstring)."""
+def serve(controller: HoldingController, lines: Iterable[str | bytes], out: IO[str],
+          err: IO[str]) -> int:
+    """Answer every line of ``lines`` (text, or bytes decoded as UTF-8 line by line); any
+    failure of a line is one error line and the stream goes on. Returns the exit code (see the
+    module docstring)."""
     ok = failed = 0
-    for number, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
+    for number, raw in enumerate(lines, start=1):
         try:
+            line = raw.decode("utf-8") if isinstance(raw, bytes) else raw
+            if not line.strip():
+                continue
             reply = handle_line(controller, line)
-        except (ValueError, RuntimeError) as error:
+        except Exception as error:  # noqa: BLE001 - one line per bad input, never a crash
             failed += 1
-            print(f"error: line {number}: {_one_line(error)}", file=err, flush=True)
+            print(f"error: line {number}: {_reason(error)}", file=err, flush=True)
             continue
         ok += 1
         print(json.dumps(reply), file=out, flush=True)
@@ -70,12 +92,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--config", default=None,
                         help="the run's config.yaml (default: the one beside the policy)")
     args = parser.parse_args(argv)
+    torch.set_num_threads(1)
     try:
         controller = HoldingController.load(args.policy, args.config)
     except Exception as error:  # any load failure is one line at the CLI boundary
         print(f"error: cannot load the policy: {_one_line(error)}", file=sys.stderr)
         return 2
-    return serve(controller, sys.stdin, sys.stdout, sys.stderr)
+    try:
+        return serve(controller, sys.stdin.buffer, sys.stdout, sys.stderr)
+    except BrokenPipeError:  # the reader left (``| head -1``): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from sb3_contrib import RecurrentPPO
 
 from wam.agents.storage import load_model
 from wam.config import load_run_config
+from wam.deploy.plausibility import check_skeleton
 from wam.envs import representation
 from wam.envs.holding import OBS_MODES, SHAPES, check_policy_settings
 from wam.sim.baxter import (
@@ -262,7 +263,9 @@ class HoldingController:
 
     def _observe(self, q: np.ndarray, keypoints: dict[str, np.ndarray],
                  graph: np.ndarray | None) -> tuple[dict[str, np.ndarray], np.ndarray | None]:
-        """The observation and the Laplacian graph the episode goes on with."""
+        """The observation and the Laplacian graph the episode goes on with (after the
+        plausibility gate: ``ImplausibleSkeleton`` for a skeleton that cannot be a person)."""
+        check_skeleton(keypoints, self.scenario)
         robot = self.kinematics.curves(q)
         human = curves_from_keypoints({k: v + BASE_OFFSET for k, v in keypoints.items()})
         rep = self.build(robot, human)
