@@ -9,6 +9,7 @@ sigmas: [0.0, 0.1, 0.2, 0.3]
 n_envs: 8
 
 defaults:
+  - evaluate_schema
   - _self_
   - override hydra/job_logging: stdout
   - override hydra/hydra_logging: none

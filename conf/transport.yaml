@@ -26,6 +26,7 @@ hold_keeping: true
 frames: true
 
 defaults:
+  - transport_schema
   - _self_
   - override hydra/job_logging: stdout
   - override hydra/hydra_logging: none

@@ -230,9 +230,9 @@ VALIDATION_ERRORS = [
 ]
 # (override, what Hydra's own message must name)
 HYDRA_ERRORS = [
-    ("obs=foo", ["obs/foo", "wl", "pos"]),
-    pytest.param("motion=dance", ["motion/dance", "waves", "floating"], marks=slow),
-    pytest.param("scenario=sideways", ["scenario/sideways", "upright", "horizontal"], marks=slow),
+    ("obs=foo", ["obs=foo", "wl", "pos"]),
+    pytest.param("motion=dance", ["motion=dance", "waves", "floating"], marks=slow),
+    pytest.param("scenario=sideways", ["scenario=sideways", "upright", "horizontal"], marks=slow),
     ("algo.n_envs=abc", ["algo.n_envs", "abc"]),
 ]
 
@@ -255,8 +255,9 @@ def test_unknown_option_fails_in_hydra_without_traceback(cli: Cli, tmp_path: Pat
                                                         named: list[str]) -> None:
     runs_root = tmp_path / "runs"
     proc = cli("run", f"runs_root={runs_root}", override, timeout=180)
-    assert proc.returncode != 0
+    assert proc.returncode == 2
     assert TRACEBACK not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
     for word in named:
         assert word in proc.stderr, proc.stderr
     assert not runs_root.exists()

@@ -7,6 +7,7 @@ and raises ``ConfigError`` with one line naming the key, the bad value and what 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -226,10 +227,39 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check(a.vec_env in ("subproc", "dummy"), "algo.vec_env", a.vec_env, "subproc, dummy")
     _check(a.lr_schedule in LR_SCHEDULES, "algo.lr_schedule", a.lr_schedule,
            ", ".join(LR_SCHEDULES))
+    _validate_numbers(cfg)  # issue 12 §3: finiteness and the ranges below (kept apart for merges)
     body_params(cfg)
     cfg = cfg.copy()
     cfg.seed = seed_int
     return cfg
+
+
+def _finite_floats(node: Any, prefix: str = "") -> list[tuple[str, float]]:
+    """``(key, value)`` of every float in a config that is NaN or infinite."""
+    if isinstance(node, dict):
+        return [bad for k, v in node.items()
+                for bad in _finite_floats(v, f"{prefix}{k}.")]
+    if isinstance(node, float) and not math.isfinite(node):
+        return [(prefix.rstrip("."), node)]
+    return []
+
+
+def _validate_numbers(cfg: DictConfig) -> None:
+    """Every float finite (``env.beta1=nan`` would crash mid-training); ranges of the training
+    settings ``validate`` does not check elsewhere."""
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    for key, value in _finite_floats(plain):
+        _check(False, key, value, "a finite number")
+    a = cfg.algo
+    _check(cfg.train.torch_threads >= 1, "train.torch_threads", cfg.train.torch_threads,
+           "an integer >= 1")
+    _check(a.lstm_hidden_size >= 1, "algo.lstm_hidden_size", a.lstm_hidden_size,
+           "an integer >= 1")
+    _check(0 <= a.gae_lambda <= 1, "algo.gae_lambda", a.gae_lambda, "0 <= lambda <= 1")
+    _check(a.ent_coef >= 0, "algo.ent_coef", a.ent_coef, ">= 0")
+    _check(a.vf_coef >= 0, "algo.vf_coef", a.vf_coef, ">= 0")
+    _check(a.clip_range > 0, "algo.clip_range", a.clip_range, "> 0")
+    _check(a.max_grad_norm > 0, "algo.max_grad_norm", a.max_grad_norm, "> 0")
 
 
 def run_name(cfg: DictConfig) -> str:

@@ -30,12 +30,15 @@ from sb3_contrib import RecurrentPPO
 from wam.agents.factory import env_kwargs, make_vec_env
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
 from wam.agents.storage import PolicyFileError, load_run_policy
+from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
 from wam.envs.holding import HoldingEnv
 from wam.provenance import git_commit, machine, write_atomic, write_json
 from wam.sim.motion import MotionParams
 
 PROTOCOLS = ("success", "floating", "noise", "pictures")
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
+
+register_schemas()
 
 
 def find_runs(path: Path) -> list[Path]:
@@ -201,4 +204,4 @@ def main(ecfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "evaluate", EvalConf, validate_eval)

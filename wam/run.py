@@ -26,7 +26,8 @@ from wam.agents.callbacks import EPISODE_FIELDS, EVAL_FIELDS, TrainingMonitor, t
 from wam.agents.factory import build_model, env_kwargs, make_vec_env
 from wam.agents.rollout import run_episodes
 from wam.agents.storage import PolicyFileError, checkpoint_timesteps, load_model
-from wam.config import ConfigError, register_configs, run_name, validate
+from wam.cli import run_checked
+from wam.config import Config, ConfigError, register_configs, run_name, validate
 from wam.envs.holding import HoldingEnv
 from wam.provenance import git_commit, machine, versions, write_atomic, write_json
 
@@ -167,4 +168,4 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "config", Config, validate)

@@ -35,6 +35,7 @@ import pandas as pd
 from omegaconf import DictConfig
 
 from wam.agents.rollout import deterministic_episode
+from wam.cli import TransportConf, register_schemas, run_checked
 from wam.envs.holding import HoldingEnv
 from wam.provenance import write_atomic
 from wam.sim.humanoid import PRESETS
@@ -66,6 +67,8 @@ TRANSPORT_SEED = 5_000_000
 FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
 """Seconds after the release at which frames are rendered (the lift starts 0.5 s after it)."""
 FRAME_SIZE = (360, 480)
+
+register_schemas()
 
 
 class _FrameGrabber:
@@ -361,4 +364,4 @@ def main(tcfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "transport", TransportConf)
