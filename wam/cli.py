@@ -63,7 +63,7 @@ def validate_eval(ecfg: DictConfig) -> None:
 
     bad = [p for p in ecfg.protocols if p not in PROTOCOLS]
     if bad:
-        raise ValueError(f"protocols={bad[0]} is not known; allowed: {', '.join(PROTOCOLS)}")
+        raise ValueError(f"protocols={bad[0]!r} is not known; allowed: {', '.join(PROTOCOLS)}")
     for key in ("batches", "episodes", "n_envs"):
         if ecfg[key] < 1:
             raise ValueError(f"{key}={ecfg[key]} is not allowed; allowed: an integer >= 1")
