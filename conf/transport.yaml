@@ -29,6 +29,7 @@ frames: true
 video: false
 
 defaults:
+  - transport_schema
   - _self_
   - override hydra/job_logging: stdout
   - override hydra/hydra_logging: none

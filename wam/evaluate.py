@@ -36,7 +36,8 @@ from sb3_contrib import RecurrentPPO
 from wam.agents.factory import env_kwargs as run_env_kwargs
 from wam.agents.factory import make_vec_env
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
-from wam.config import load_run_config
+from wam.agents.storage import PolicyFileError, load_run_policy
+from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
@@ -46,6 +47,8 @@ from wam.sim.motion import MotionParams
 
 PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization", "video")
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
+
+register_schemas()
 
 
 def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
@@ -61,10 +64,9 @@ def find_runs(path: Path) -> list[Path]:
 
 
 def load_run(run_dir: Path) -> tuple[DictConfig, RecurrentPPO]:
-    """The validated config and the final policy of a run."""
-    cfg = load_run_config(run_dir / "config.yaml")
-    model = RecurrentPPO.load(run_dir / "final_model.zip", device="cpu")
-    return cfg, model
+    """The validated config and the final policy of a run, loaded weights-only
+    (``wam.agents.storage``; ``PolicyFileError`` for a file that cannot be)."""
+    return load_run_policy(run_dir)
 
 
 def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, first_seed: int,
@@ -216,9 +218,13 @@ def main(ecfg: DictConfig) -> None:
         sys.exit(2)
     for run in runs:
         t = time.perf_counter()
-        out = evaluate_run(run, ecfg)
+        try:
+            out = evaluate_run(run, ecfg)
+        except PolicyFileError as err:
+            print(f"error: cannot load the policy: {err}", file=sys.stderr)
+            sys.exit(2)
         print(f"evaluated {run} in {time.perf_counter() - t:.0f} s -> {out}")
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "evaluate", EvalConf, validate_eval)

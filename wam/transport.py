@@ -36,6 +36,7 @@ import pandas as pd
 from omegaconf import DictConfig
 
 from wam.agents.rollout import deterministic_episode
+from wam.cli import TransportConf, register_schemas, run_checked
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_write_bytes, atomic_write_text
 from wam.sim.humanoid import PRESETS
@@ -65,6 +66,8 @@ TRANSPORT_SEED = 5_000_000
 FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
 """Seconds after the release at which frames are rendered (the lift starts 0.5 s after it)."""
 FRAME_SIZE = (360, 480)
+
+register_schemas()
 
 
 class _FrameGrabber:
@@ -362,7 +365,12 @@ def main(tcfg: DictConfig) -> None:
               f"final_model.zip); train first: python -m wam.run")
     assert run_dir is not None
     t0 = time.perf_counter()
-    frame = transport_run(run_dir, tcfg)
+    from wam.agents.storage import PolicyFileError
+
+    try:
+        frame = transport_run(run_dir, tcfg)
+    except PolicyFileError as err:
+        _fail(f"cannot load the policy: {err}")
     for line in summarize(frame):
         print(line)
     load = (f" (self-support {float(tcfg.lift_self_support):g}, gravcomp "
@@ -373,4 +381,4 @@ def main(tcfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "transport", TransportConf)

@@ -24,7 +24,9 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
+from wam.agents.storage import load_model
 from wam.config import load_run_config
+from wam.deploy.plausibility import check_skeleton
 from wam.envs import representation
 from wam.envs.holding import OBS_MODES, SHAPES, check_policy_settings
 from wam.sim.baxter import (
@@ -251,11 +253,10 @@ class HoldingController:
             s = onnx_policy.settings
             return cls(onnx_policy, s["scenario"], s["obs"], s["action_scale"],
                        s["laplacian_graph"])
-        from sb3_contrib import RecurrentPPO
 
         zip_path, config = _resolve_paths(policy_path, config_path)
         cfg = load_run_config(config)
-        model = RecurrentPPO.load(zip_path, device="cpu")
+        model = load_model(cfg, zip_path)
         return cls(model, str(cfg.scenario.name), str(cfg.obs.name), float(cfg.env.action_scale),
                    str(cfg.env.laplacian_graph))
 
@@ -279,7 +280,9 @@ class HoldingController:
 
     def _observe(self, q: np.ndarray, keypoints: dict[str, np.ndarray],
                  graph: np.ndarray | None) -> tuple[dict[str, np.ndarray], np.ndarray | None]:
-        """The observation and the Laplacian graph the episode goes on with."""
+        """The observation and the Laplacian graph the episode goes on with (after the
+        plausibility gate: ``ImplausibleSkeleton`` for a skeleton that cannot be a person)."""
+        check_skeleton(keypoints, self.scenario)
         robot = self.kinematics.curves(q)
         human = curves_from_keypoints({k: v + BASE_OFFSET for k, v in keypoints.items()})
         rep = self.build(robot, human)
