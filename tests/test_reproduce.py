@@ -78,6 +78,38 @@ def test_publish_copies_only_the_chains_experiments(tmp_path: Path) -> None:
     assert not (dest / "horizontal/horizontal-standard-wl-sigma0.0/seed=0/final_model.zip").exists()
 
 
+def test_publish_ships_policies_of_the_shipped_runs_only(tmp_path: Path) -> None:
+    runs, dest = tmp_path / "runs", tmp_path / "published"
+    for seed in (0, 1):
+        rel = f"wide/upright-standard-wl-sigma0.0/seed={seed}"
+        (runs / rel / "eval").mkdir(parents=True)
+        (runs / rel / "summary.json").write_text("{}")
+        (runs / rel / "final_model.zip").write_bytes(b"zip")
+    reproduce.publish(runs, dest)
+    assert (dest / "wide/upright-standard-wl-sigma0.0/seed=0/final_model.zip").is_file()
+    assert not (dest / "wide/upright-standard-wl-sigma0.0/seed=1/final_model.zip").exists()
+    assert (dest / "wide/upright-standard-wl-sigma0.0/seed=1/eval").is_dir()
+
+
+def test_evaluation_args_per_run(tmp_path: Path) -> None:
+    """Shipped runs every protocol (upright: with the grid); wide runs Table II, noise and the
+    grid; paper runs Table II and the grid; controls only for seed 0; horizontal no grid."""
+    args = reproduce.evaluation_args
+    assert args("horizontal/horizontal-standard-wl-sigma0.0/seed=0") == []
+    assert "pictures" in args("ablation/upright-standard-wl-sigma0.0/seed=0")[0]
+    assert args("wide/upright-standard-pos-sigma0.0/seed=0") == [
+        "protocols=[success,floating,noise,generalization]",
+        f"generalization.control_episodes={reproduce.CONTROL_EPISODES}"]
+    assert args("ablation/upright-standard-w-sigma0.0/seed=3") == [
+        "protocols=[success,floating,generalization]", "generalization.control_episodes=0"]
+    for rel in ("ablation/upright-standard-w-sigma0.0/seed=3", "wide/x/seed=1", ".sweeps/wide/0"):
+        (tmp_path / rel).mkdir(parents=True)
+        (tmp_path / rel / "summary.json").write_text("{}")
+    order = reproduce.evaluated_runs(tmp_path)
+    assert order[:3] == list(reproduce.EVAL_RUNS)
+    assert order[3:] == ["ablation/upright-standard-w-sigma0.0/seed=3", "wide/x/seed=1"]
+
+
 def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatch,
                                                   tmp_path: Path) -> None:
     commits = iter(["abc1234", "abc1234+dirty"])

@@ -36,7 +36,7 @@ from sb3_contrib import RecurrentPPO
 from wam.agents.factory import env_kwargs as run_env_kwargs
 from wam.agents.factory import make_vec_env
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
-from wam.agents.storage import PolicyFileError, load_run_policy
+from wam.agents.storage import PolicyFileError, load_run_policy, resolve_policy
 from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
@@ -207,11 +207,16 @@ def main(ecfg: DictConfig) -> None:
         print(f"error: protocols={bad[0]!r} is not known; allowed: {', '.join(PROTOCOLS)}",
               file=sys.stderr)
         sys.exit(2)
-    if ecfg.run_dir is None or not Path(ecfg.run_dir).exists():
-        print(f"error: run_dir={ecfg.run_dir!r} does not exist; give a run directory or a "
-              f"folder of runs (e.g. run_dir=runs/ablation)", file=sys.stderr)
+    try:
+        run_dir = resolve_policy(ecfg.run_dir) if ecfg.run_dir is not None else None
+    except ValueError:
+        run_dir = None
+    if run_dir is None:
+        print(f"error: run_dir={ecfg.run_dir!r} does not exist; give a run directory, a "
+              f"folder of runs (e.g. run_dir=runs/ablation) or a shipped policy's name "
+              f"(reports/policies.json)", file=sys.stderr)
         sys.exit(2)
-    runs = find_runs(Path(ecfg.run_dir))
+    runs = find_runs(run_dir)
     if not runs:
         print(f"error: no complete run (with summary.json) under {ecfg.run_dir}; train first: "
               f"python -m wam.run", file=sys.stderr)

@@ -6,6 +6,11 @@ Presets:
   lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
   calibration, then the compact results are published into ``reports/runs`` and the report is
   written to ``reports/``.
+  The generalisation experiments (issue #13): the ``wide`` ablation (``sweeps/wide.yaml``:
+  3 obs × 5 seeds trained on the wide domain), every ``wide`` and paper-protocol upright run
+  evaluated on the grid (closed loop; the open-loop and shuffled controls for each
+  representation's seed 0) and on the Table II conditions, the noise protocol for the ``wide``
+  runs; the ``wide`` W+L seed-0 policy is shipped beside the paper one.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
 ``--check`` regenerates the tables from the committed policies in ``reports/runs`` and fails
 when they differ from the committed ``reports/results.json`` beyond the stated tolerance.
@@ -31,17 +36,25 @@ PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
 """SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
 EVAL_RUNS = ("ablation/upright-standard-wl-sigma0.0/seed=0",
-             "horizontal/horizontal-standard-wl-sigma0.0/seed=0")
-EXPERIMENTS = ("ablation", "horizontal")
-"""The experiments the chain trains (``sweeps/ablation.yaml``, ``sweeps/horizontal.yaml``)."""
+             "horizontal/horizontal-standard-wl-sigma0.0/seed=0",
+             "wide/upright-standard-wl-sigma0.0/seed=0")
+"""The shipped policies: every protocol, and their ``final_model.zip`` is published."""
+EXPERIMENTS = ("ablation", "horizontal", "wide")
+"""The experiments the chain trains (``sweeps/ablation.yaml``, ``horizontal.yaml``,
+``wide.yaml``)."""
+GRID_EXPERIMENTS = ("ablation", "wide")
+"""Upright experiments whose every run is evaluated on the generalisation grid."""
+CONTROL_EPISODES = 50
+"""Episodes of the open-loop and shuffled controls, for each representation's seed 0."""
 RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
 SUCCESS_TOLERANCE_PCT = 0.5
 LINKING_TOLERANCE = 1e-3
 
-SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "algo.n_envs=2", "algo.n_steps=10",
+SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "seed=0", "algo.n_envs=2", "algo.n_steps=10",
                "algo.batch_size=20", "algo.n_epochs=2", "train.final_eval_episodes=4"]
 SMOKE_EVAL = ["batches=1", "episodes=4", "n_envs=2"]
 SMOKE_TRANSPORT = ["episodes=2", "bodies=[standard]"]
+SMOKE_GRID = ["generalization.episodes=2", "generalization.control_episodes=2"]
 TRANSPORTS = (("transport drag", ["task=drag"]),
               ("transport lift", ["task=lift"]),
               ("transport lift full weight", ["task=lift", "lift_self_support=0"]))
@@ -61,8 +74,8 @@ def _run(stage: str, args: list[str], timings: dict[str, float]) -> None:
 
 def publish(runs: Path, dest: Path) -> None:
     """Copy the compact results of every complete run of the chain's experiments
-    (``EXPERIMENTS``, not other runs that share ``runs``) into ``dest`` (policies only where an
-    evaluation needs them), replacing what was there."""
+    (``EXPERIMENTS``, not other runs that share ``runs``) into ``dest`` (policies only for
+    ``EVAL_RUNS``, which ``--check`` re-evaluates), replacing what was there."""
     tmp = dest.with_name(dest.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     summaries = sorted(s for exp in EXPERIMENTS for s in (runs / exp).rglob("summary.json"))
@@ -77,6 +90,7 @@ def publish(runs: Path, dest: Path) -> None:
                 shutil.copy2(run / name, out / name)
         if (run / "eval").exists():
             shutil.copytree(run / "eval", out / "eval")
+        if run.relative_to(runs).as_posix() in EVAL_RUNS and (run / "final_model.zip").exists():
             shutil.copy2(run / "final_model.zip", out / "final_model.zip")
     shutil.rmtree(dest, ignore_errors=True)
     tmp.rename(dest)
@@ -92,9 +106,13 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
                             "ablation", "-m", *extra], timings)
     _run("train horizontal", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
                               "horizontal", "-m", *extra], timings)
-    eval_extra = SMOKE_EVAL if preset == "smoke" else []
-    for rel in EVAL_RUNS:
-        _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'", *eval_extra], timings)
+    _run("train wide", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", "wide",
+                        "-m", *extra], timings)
+    eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
+    for rel in evaluated_runs(runs):
+        stage = "evaluate" if rel in EVAL_RUNS else "evaluate grid"
+        _run(stage, ["-m", "wam.evaluate", f"run_dir='{runs / rel}'", *evaluation_args(rel),
+                     *eval_extra], timings)
     for stage, args in transport_stages(preset, runs / EVAL_RUNS[0]):
         _run(stage, args, timings)
     _run("calibrate", ["-m", "wam.calibrate", "--out", str(out)], timings)
@@ -110,6 +128,30 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
             f"{machine()}; stage wall times before the report stage."})
     _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)
     return timings
+
+
+def evaluated_runs(runs: Path) -> list[str]:
+    """The chain's runs to evaluate (relative to ``runs``): the shipped ones, then every
+    complete run of ``GRID_EXPERIMENTS``."""
+    grid = sorted(s.parent.relative_to(runs).as_posix() for exp in GRID_EXPERIMENTS
+                  for s in (runs / exp).rglob("summary.json") if ".sweeps" not in s.parts)
+    return [*EVAL_RUNS, *(rel for rel in grid if rel not in EVAL_RUNS)]
+
+
+def evaluation_args(rel: str) -> list[str]:
+    """The protocols of a run of the chain (``rel``: experiment/run/seed=n): the shipped
+    policies every protocol (upright ones the grid too); the ``wide`` runs Table II, floating,
+    noise and the grid; the paper-protocol runs Table II, floating and the grid; the controls
+    for seed 0."""
+    experiment, seed = rel.split("/")[0], rel.rsplit("=", 1)[-1]
+    controls = [f"generalization.control_episodes={CONTROL_EPISODES if seed == '0' else 0}"]
+    if experiment == "horizontal":
+        return []
+    if rel in EVAL_RUNS:
+        return ["protocols=[success,floating,noise,pictures,generalization]", *controls]
+    if experiment == "wide":
+        return ["protocols=[success,floating,noise,generalization]", *controls]
+    return ["protocols=[success,floating,generalization]", *controls]
 
 
 def transport_stages(preset: str, run_dir: Path) -> list[tuple[str, list[str]]]:
@@ -140,8 +182,9 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
             return 2
         for rel in EVAL_RUNS:
             if (runs / rel / "final_model.zip").exists():
-                shutil.rmtree(runs / rel / "eval")
-                _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'"], timings)
+                shutil.rmtree(runs / rel / "eval", ignore_errors=True)
+                _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'",
+                                  *evaluation_args(rel)], timings)
         _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
              timings)
         fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())
@@ -165,6 +208,18 @@ def compare(committed: dict, fresh: dict, tolerance_pct: float) -> list[str]:
             problems.append(f"success[{condition}] missing in the fresh tables")
         elif abs(new["mean"] - ref["mean"]) > tolerance_pct:
             problems.append(f"success[{condition}] {new['mean']:.2f} vs {ref['mean']:.2f}")
+    fresh_grid = {(r["condition"], r["domain"], r["obs"]): r
+                  for r in (fresh.get("generalization") or {}).get("grid", [])}
+    for ref in (committed.get("generalization") or {}).get("grid", []):
+        key = (ref["condition"], ref["domain"], ref["obs"])
+        new = fresh_grid.get(key)
+        if new is None:
+            problems.append(f"generalization{list(key)} missing in the fresh tables")
+            continue
+        for col in ("closed_mean", "open_mean", "shuffled_mean"):
+            a, b = ref.get(col), new.get(col)
+            if (a is None) != (b is None) or (a is not None and abs(a - b) > tolerance_pct):
+                problems.append(f"generalization{list(key)}.{col} {b} vs {a}")
     for sigma, ref in (committed.get("noise") or {}).items():
         new = (fresh.get("noise") or {}).get(sigma)
         if ref is None:

@@ -33,6 +33,7 @@ from wam.agents.storage import (
     load_run_policy,
     read_manifest,
     read_member,
+    resolve_policy,
     sha256_file,
     write_manifest,
 )
@@ -324,7 +325,8 @@ def test_manifest_detects_swaps_and_unlisted_policies(tmp_path: Path) -> None:
     manifest = root / "policies.json"
     records = write_manifest(manifest, runs, root)
     assert records[0]["sha256"] == sha256_file(run / "final_model.zip")
-    assert (records[0]["name"], records[0]["scenario"]) == ("a/seed=0", "upright")
+    assert (records[0]["name"], records[0]["scenario"]) == ("upright-paper-wl", "upright")
+    assert records[0]["domain"] == "paper" and records[0]["command"].startswith("python -m")
     data = json.loads(manifest.read_text())
     data["policies"][0]["domain"] = "extra fields are kept"
     manifest.write_text(json.dumps(data))
@@ -357,3 +359,16 @@ def test_reproduce_check_refuses_a_swapped_policy(tmp_path: Path,
     assert reproduce.check() == 2
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and err.startswith("error: shipped policy does not match")
+
+
+def test_resolve_policy_by_path_or_shipped_name(tmp_path: Path) -> None:
+    """A path is taken as it is; a shipped name stands for its run folder; anything else is
+    refused with one line that lists the names."""
+    assert resolve_policy(tmp_path) == tmp_path
+    manifest = REPO / "reports" / "policies.json"
+    for record in read_manifest(manifest):
+        assert resolve_policy(record["name"], manifest) == REPO / record["run_dir"]
+        assert (REPO / record["run_dir"] / "final_model.zip").exists()
+    assert "upright-paper-wl" in {r["name"] for r in read_manifest(manifest)}
+    with pytest.raises(ValueError, match="neither a path nor a shipped policy.*upright-paper-wl"):
+        resolve_policy("no-such-policy", manifest)

@@ -38,6 +38,8 @@ MAX_MEMBER_BYTES = 64 * 2**20
 a bigger entry is refused before it is decompressed (zip bombs)."""
 MODEL_FILE = "final_model.zip"
 MANIFEST_FIELDS = ("name", "run_dir", "sha256", "scenario", "obs")
+SHIPPED_MANIFEST = Path(__file__).resolve().parents[2] / "reports" / "policies.json"
+"""The manifest of the policies shipped with the repository (``reports/policies.json``)."""
 """Fields every record of the shipped-policy manifest has; records may carry more."""
 
 
@@ -252,9 +254,41 @@ def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[st
 
     run_dir = Path(run_dir)
     cfg = load_run_config(run_dir / "config.yaml")
+    summary = run_dir / "summary.json"
+    command = json.loads(summary.read_text()).get("command", "") if summary.exists() else ""
     return {"name": name, "run_dir": run_dir.resolve().relative_to(Path(root).resolve()).as_posix(),
             "sha256": sha256_file(run_dir / MODEL_FILE), "scenario": str(cfg.scenario.name),
-            "obs": str(cfg.obs.name)}
+            "obs": str(cfg.obs.name), "domain": str(cfg.domain.name), "seed": int(cfg.seed),
+            "command": command}
+
+
+def policy_name(run_dir: str | Path) -> str:
+    """The name a shipped run is picked by: ``<scenario>-<domain>-<obs>`` (``-seed<n>`` unless
+    seed 0), e.g. ``upright-wide-wl``."""
+    from wam.config import load_run_config
+
+    cfg = load_run_config(Path(run_dir) / "config.yaml")
+    name = f"{cfg.scenario.name}-{cfg.domain.name}-{cfg.obs.name}"
+    return name if int(cfg.seed) == 0 else f"{name}-seed{int(cfg.seed)}"
+
+
+def resolve_policy(name_or_path: str | Path, manifest: str | Path = SHIPPED_MANIFEST) -> Path:
+    """A run folder, zip or ``.onnx`` file as given, or the run folder of a shipped policy's
+    name in ``manifest``.
+
+    Raises:
+        ValueError: neither an existing path nor a listed name (one line, with the names).
+    """
+    path = Path(name_or_path)
+    if path.exists():
+        return path
+    records = read_manifest(manifest) if Path(manifest).exists() else []
+    for record in records:
+        if record["name"] == str(name_or_path):
+            return Path(manifest).resolve().parent.parent / record["run_dir"]
+    names = ", ".join(r["name"] for r in records) or "none"
+    raise ValueError(f"policy={str(name_or_path)!r} is neither a path nor a shipped policy; "
+                     f"allowed: a run folder, a .zip or .onnx file, or one of: {names}")
 
 
 def write_manifest(path: str | Path, runs: str | Path, root: str | Path) -> list[dict[str, Any]]:
@@ -262,7 +296,7 @@ def write_manifest(path: str | Path, runs: str | Path, root: str | Path) -> list
 
     Args:
         path: the manifest JSON to write.
-        runs: the shipped runs folder; a record's name is its run folder relative to it.
+        runs: the shipped runs folder; a record's name is ``policy_name`` of its run.
         root: the folder record paths are relative to.
 
     Returns:
@@ -271,7 +305,7 @@ def write_manifest(path: str | Path, runs: str | Path, root: str | Path) -> list
     from wam.files import atomic_write_json
 
     runs = Path(runs)
-    records = [manifest_record(z.parent, root, z.parent.relative_to(runs).as_posix())
+    records = [manifest_record(z.parent, root, policy_name(z.parent))
                for z in sorted(runs.rglob(MODEL_FILE))]
     atomic_write_json(Path(path), {"policies": records})
     return records

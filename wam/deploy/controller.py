@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from wam.agents.storage import load_model
+from wam.agents.storage import load_model, resolve_policy
 from wam.config import load_run_config
 from wam.deploy.plausibility import check_skeleton
 from wam.envs import representation
@@ -243,7 +243,10 @@ class HoldingController:
         """Load a run directory (``final_model.zip`` + ``config.yaml``) or a ``.zip`` whose
         config is ``config_path`` or the ``config.yaml`` beside it; or an ``.onnx`` export
         (``python -m wam.deploy export``), run with onnxruntime without importing torch, whose
-        settings come from the file itself (``config_path`` must then be None)."""
+        settings come from the file itself (``config_path`` must then be None). A shipped
+        policy's name (``reports/policies.json``, e.g. ``upright-wide-wl``) stands for its run
+        directory."""
+        policy_path = resolve_policy(policy_path)
         if Path(policy_path).suffix == ".onnx":
             from wam.deploy.onnx_policy import OnnxPolicy
 

@@ -31,6 +31,7 @@ SEED_NAME = re.compile(r"^seed=(?P<seed>[0-9]+)$")
 RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed"]
 RUNS_COLUMNS = [
     *RUN_COLUMNS,
+    "domain",
     "complete",
     "status",
     "motion",
@@ -162,6 +163,7 @@ def _read_run(
                 ("body", "body.name"),
                 ("obs", "obs"),
                 ("motion", "motion.name"),
+                ("domain", "domain.name"),
             ]:
                 value = _get(config, dotted)
                 if isinstance(value, dict):
@@ -273,8 +275,12 @@ def find_run_dirs(runs_root: Path) -> list[Path]:
     return sorted(p for p in runs_root.glob("*/*/seed=*") if p.is_dir())
 
 
-def collect(runs_root: str | Path, experiment: str | None = None) -> Collection:
-    """Read every run under ``runs_root`` (optionally only one experiment) into a Collection."""
+def collect(runs_root: str | Path, experiment: str | None = None,
+            domain: str | None = "paper") -> Collection:
+    """Read every run under ``runs_root`` (optionally only one experiment) trained on
+    ``domain`` (``paper`` by default, so the paper's sections never pool randomised runs;
+    ``None``: every domain) into a Collection. A run without the key was trained before
+    randomisation existed: ``paper``."""
     root = Path(runs_root)
     warnings: list[str] = []
     rows: list[dict] = []
@@ -289,6 +295,9 @@ def collect(runs_root: str | Path, experiment: str | None = None) -> Collection:
         if experiment is not None and run_dir.relative_to(root).parts[0] != experiment:
             continue
         row, frames = _read_run(run_dir, root, warnings)
+        row["domain"] = row.get("domain") or "paper"
+        if domain is not None and row["domain"] != domain:
+            continue
         rows.append(row)
         for name, frame in frames.items():
             parts[name].append((row, frame))

@@ -20,6 +20,8 @@ import yaml
 
 from wam.files import atomic_path
 
+from .tables import SUCCESS_THRESHOLD
+
 FRAME_COLUMNS = ["experiment", "obs", "domain", "seed", "condition", "kind", "feed", "episode",
                  "final_linking", "success"]
 OBS_LABELS = {"wl": "W+L", "w": "W", "pos": "P"}
@@ -116,9 +118,11 @@ def ordering(frame: pd.DataFrame, domain: str, kind: str | None = None) -> dict[
     return result
 
 
-def figure(table: pd.DataFrame, path: Path) -> None:
-    """Bar chart: closed-loop success per condition (mean ± s.d. over seeds) for each
-    representation × training domain, open-loop control as hollow markers."""
+def figure_png(table: pd.DataFrame) -> bytes:
+    """PNG bar chart: closed-loop success per condition (mean ± s.d. over seeds) for each
+    representation × training domain, the open-loop control as hollow markers."""
+    import io
+
     import matplotlib
 
     matplotlib.use("Agg")
@@ -144,6 +148,179 @@ def figure(table: pd.DataFrame, path: Path) -> None:
     ax.legend(fontsize=7, ncol=2)
     ax.set_title("Generalisation grid: closed loop (bars, ± s.d. over seeds), open loop (o)")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=110, format="png")
     plt.close(fig)
+    return buf.getvalue()
+
+
+def figure(table: pd.DataFrame, path: Path) -> None:
+    """``figure_png`` written to ``path`` (atomically)."""
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(figure_png(table))
+
+TABLE2_CONDITIONS = ("standard", "slim", "stout", "floating")
+TARGET_TABLE2 = 95.0
+TARGET_EXTRAPOLATION_MEAN = 90.0
+TARGET_EXTRAPOLATION_MIN = 75.0
+TARGET_DRIFT_GAP = 20.0
+"""The issue's targets for the ``wide`` W+L policies (mean over seeds)."""
+
+
+def reachable_table(root: Path) -> pd.DataFrame:
+    """The scripted hold's Γ per condition (``eval/reachable.csv``; the same for every run)."""
+    for csv in sorted(Path(root).rglob("eval/reachable.csv")):
+        return pd.read_csv(csv)
+    return pd.DataFrame(columns=["condition", "kind", "scripted_linking"])
+
+
+def table2_by_seed(root: Path, domain: str) -> pd.DataFrame:
+    """Table II conditions of the runs trained on ``domain``: success (%) per obs × seed ×
+    condition (each over its 5 × 100 episodes), from ``eval/success.csv``."""
+    from .collect import collect
+
+    success = collect(root, domain=domain).success
+    if success.empty:
+        return pd.DataFrame(columns=["obs", "seed", "condition", "success"])
+    per = success.groupby(["obs", "seed", "condition"])["success"].mean().mul(100.0)
+    return per.reset_index()
+
+
+def noise_by_seed(root: Path, domain: str) -> pd.DataFrame:
+    """Final Γ_U and success (%) per obs × seed × σ of the noise protocol (``eval/noise.csv``)."""
+    from .collect import collect
+
+    noise = collect(root, domain=domain).noise
+    if noise.empty:
+        return pd.DataFrame(columns=["obs", "seed", "sigma", "linking", "success"])
+    final = noise[noise["step"] == noise["step"].max()]
+    g = final.groupby(["obs", "seed", "sigma"])["linking"]
+    out = pd.DataFrame({"linking": g.mean(),
+                        "success": g.apply(lambda x: 100.0 * (x > SUCCESS_THRESHOLD).mean())})
+    return out.reset_index()
+
+
+def _records(frame: pd.DataFrame) -> list[dict[str, Any]]:
+    return [{k: (None if isinstance(v, float) and np.isnan(v) else
+                 (float(v) if isinstance(v, np.floating | float) else
+                  int(v) if isinstance(v, np.integer) else v))
+             for k, v in row.items()} for row in frame.to_dict("records")]
+
+
+def results(root: Path) -> dict[str, Any]:
+    """Everything the report shows of the generalisation experiments, JSON-ready (empty dict
+    when no run below ``root`` has a generalisation evaluation)."""
+    frame = collect_generalization(root)
+    if frame.empty:
+        return {}
+    table = generalization_table(frame)
+    reach = reachable_table(root).set_index("condition")["scripted_linking"]
+    table["scripted_linking"] = table["condition"].map(reach)
+    out: dict[str, Any] = {"grid": _records(table), "ordering": {}, "targets": {}}
+    for domain in dict.fromkeys(frame["domain"]):
+        for kind in (None, "extrapolation"):
+            key = domain if kind is None else f"{domain}/{kind}"
+            out["ordering"][key] = ordering(frame, domain, kind)
+    t2 = table2_by_seed(root, "wide")
+    out["table2_wide"] = _records(
+        t2.groupby(["obs", "condition"])["success"].agg(["mean", "std", "count"]).reset_index())
+    nz = noise_by_seed(root, "wide")
+    out["noise_wide"] = _records(
+        nz.groupby(["obs", "sigma"])[["linking", "success"]].mean().reset_index())
+    out["targets"] = _targets(table, t2)
+    return out
+
+
+def _targets(table: pd.DataFrame, t2: pd.DataFrame) -> dict[str, Any]:
+    """The issue's targets for ``wide`` W+L, each with its value, threshold and verdict."""
+    wl = table[(table["domain"] == "wide") & (table["obs"] == "wl")]
+    t2wl = t2[t2["obs"] == "wl"].groupby("condition")["success"].agg(["mean", "count"])
+    out: dict[str, Any] = {}
+    for cond in TABLE2_CONDITIONS:
+        if cond in t2wl.index:
+            v = float(t2wl.loc[cond, "mean"])
+            out[f"table2_{cond}"] = {"value": v, "target": f">= {TARGET_TABLE2:g} %",
+                                     "n_seeds": int(t2wl.loc[cond, "count"]),
+                                     "met": v >= TARGET_TABLE2}
+    ext = wl[wl["kind"] == "extrapolation"]
+    if len(ext):
+        mean, low = float(ext["closed_mean"].mean()), float(ext["closed_mean"].min())
+        worst = str(ext.loc[ext["closed_mean"].idxmin(), "condition"])
+        n = int(ext["n"].min())
+        out["extrapolation_mean"] = {"value": mean, "n_seeds": n,
+                                     "target": f">= {TARGET_EXTRAPOLATION_MEAN:g} %",
+                                     "met": mean >= TARGET_EXTRAPOLATION_MEAN}
+        out["extrapolation_min"] = {"value": low, "condition": worst, "n_seeds": n,
+                                    "target": f">= {TARGET_EXTRAPOLATION_MIN:g} %",
+                                    "met": low >= TARGET_EXTRAPOLATION_MIN}
+    drift = wl[wl["condition"].str.contains("drift")]
+    if "gap_open_mean" in drift:
+        drift = drift[drift["gap_open_mean"].notna()]
+    else:
+        drift = drift.iloc[0:0]
+    for _, row in drift.iterrows():
+        out[f"drift_gap_{row['condition']}"] = {
+            "value": float(row["gap_open_mean"]), "target": f">= {TARGET_DRIFT_GAP:g} points",
+            "n_seeds": int(row.get("n_controls", 0) or 0),
+            "met": float(row["gap_open_mean"]) >= TARGET_DRIFT_GAP}
+    return out
+
+
+def _pm(mean: Any, sd: Any) -> str:
+    if mean is None:
+        return "–"
+    return f"{mean:.0f} ± {sd:.0f}" if sd is not None else f"{mean:.0f}"
+
+
+def markdown_lines(res: dict[str, Any]) -> list[str]:
+    """The report section: the grid table, the ordering, Table II and noise of the ``wide``
+    policies and the targets (no lines when there is nothing to show)."""
+    if not res:
+        return ["- No run has a generalisation evaluation (`protocols=[generalization]`).", ""]
+    lines = ["Success (%) per grid condition, mean ± s.d. over seeds (n = seeds; controls on the "
+             "first seeds' 50 episodes): closed loop, open loop (first observation fed at "
+             "every step), shuffled (another episode's observations), gap = closed − open "
+             "(points, same episodes). Γ_scripted: the scripted reference hold on a still body "
+             "at the condition (a fixed pose: below 1.5 means no such fixed hold exists there).",
+             "", "| condition | kind | trained on | obs | n | closed | open | shuffled | gap | "
+             "Γ_scripted |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in res["grid"]:
+        scripted = r.get("scripted_linking")
+        lines.append(
+            f"| {r['condition']} | {r['kind']} | {r['domain']} | "
+            f"{OBS_LABELS.get(r['obs'], r['obs'])} | {r['n']} | "
+            f"{_pm(r.get('closed_mean'), r.get('closed_sd'))} | "
+            f"{_pm(r.get('open_mean'), r.get('open_sd'))} | "
+            f"{_pm(r.get('shuffled_mean'), r.get('shuffled_sd'))} | "
+            f"{_pm(r.get('gap_open_mean'), r.get('gap_open_sd'))} | "
+            f"{'–' if scripted is None else f'{scripted:.2f}'} |")
+    lines += ["", "Ordering of the representations (mean closed-loop success over the "
+              "conditions; paired bootstrap over seeds, 95 % interval of the difference):", ""]
+    for key, o in res["ordering"].items():
+        means = ", ".join(f"{OBS_LABELS.get(k, k)} {v:.1f} ± {o['sd'][k]:.1f}"
+                          for k, v in sorted(o["mean"].items(), key=lambda kv: -kv[1]))
+        pairs = "; ".join(f"{a.replace('-', ' − ')}: {p['diff']:+.1f} [{p['ci95'][0]:+.1f}, "
+                          f"{p['ci95'][1]:+.1f}] (n = {p['n_seeds']})"
+                          for a, p in o["pairs"].items())
+        lines.append(f"- trained on `{key}`: {means}" + (f"; {pairs}" if pairs else ""))
+    if res.get("table2_wide"):
+        lines += ["", "Table II conditions for the `wide` policies (success %, mean ± s.d. over "
+                  "seeds, each seed 5 × 100 episodes):", "",
+                  "| obs | condition | mean | s.d. | seeds |", "|---|---|---|---|---|"]
+        lines += [f"| {OBS_LABELS.get(r['obs'], r['obs'])} | {r['condition']} | "
+                  f"{r['mean']:.1f} | {(r['std'] or 0):.1f} | {r['count']} |"
+                  for r in res["table2_wide"]]
+    if res.get("noise_wide"):
+        lines += ["", "Perception noise (Fig. 8 protocol) for the `wide` policies: final Γ_U and "
+                  "success (%) per σ, mean over seeds:", "",
+                  "| obs | σ (m) | final Γ_U | success |", "|---|---|---|---|"]
+        lines += [f"| {OBS_LABELS.get(r['obs'], r['obs'])} | {r['sigma']:g} | "
+                  f"{r['linking']:.2f} | {r['success']:.0f} |" for r in res["noise_wide"]]
+    if res.get("targets"):
+        lines += ["", "Targets for `wide` W+L (issue #13):", "",
+                  "| target | value | required | seeds | |", "|---|---|---|---|---|"]
+        for name, t in res["targets"].items():
+            where = f" ({t['condition']})" if "condition" in t else ""
+            lines.append(f"| {name} | {t['value']:.1f}{where} | {t['target']} | "
+                         f"{t['n_seeds']} | {'met' if t['met'] else 'missed'} |")
+    return [*lines, ""]

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import fmt, markdown, sentences, targets
+from . import fmt, generalization, markdown, sentences, targets
 from .collect import Collection, failed_runs
 from .paper import PaperReference
 from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table, transport_table
@@ -249,6 +249,14 @@ def _transport(ctx: Context) -> list[str]:
                       f"Rendered frames of the first {task} episode (first body){load}, from "
                       f"`{src}`.", ""]
     return lines
+
+
+@section("generalization")
+def _generalization(ctx: Context) -> list[str]:
+    lines = generalization.markdown_lines(ctx.results.get("generalization") or {})
+    return lines + _figure(ctx, "fig_generalization.png",
+                           "Closed-loop success per grid condition (bars, ± s.d. over seeds) and "
+                           "the open-loop control (o), per representation and training domain.")
 
 
 @section("targets")

@@ -17,10 +17,12 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
 from matplotlib.figure import Figure
 
 from wam.files import atomic_write_bytes
 
+from . import generalization
 from .collect import (
     Collection,
     load_holds,
@@ -41,6 +43,7 @@ FIGURE_FILES = (
     "fig8_noise.png",
     "fig4_heatmaps.png",
     "fig7_holds.png",
+    "fig_generalization.png",
 )
 TABLE_FILES = (
     "table_success.md",
@@ -122,6 +125,10 @@ def write_report(
     frames = transport_frames(collection)
     for task, png in frames.items():
         payload[f"transport_{task}_frames.png"] = png.read_bytes()
+    results["generalization"] = generalization.results(collection.root)
+    if results["generalization"]:
+        grid = pd.DataFrame(results["generalization"]["grid"])
+        payload["fig_generalization.png"] = generalization.figure_png(grid)
     payload["results.json"] = (
         json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n"
     ).encode()
