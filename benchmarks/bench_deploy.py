@@ -68,22 +68,28 @@ def cli_seconds(data: bytes) -> float:
     return time.perf_counter() - t0
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--lines", type=int, default=1000)
-    args = parser.parse_args()
+def run(iterations: int = 1000) -> None:
+    """Time ``iterations`` request lines (at least 2) in-process and through the CLI."""
+    lines = max(2, iterations)
     default_threads = torch.get_num_threads()
-    data = request_lines(args.lines)
+    data = request_lines(lines)
     controller = HoldingController.load(POLICY)
     serve(controller, io.BytesIO(data[: data.index(b"\n") + 1]), io.StringIO(), io.StringIO())
     for threads in (1, default_threads):
         rate = in_process(controller, data, threads)
         print(f"serve in-process, torch threads={threads}: {rate:7.0f} lines/s "
-              f"({1e3 / rate:.2f} ms/line, {args.lines} lines)")
+              f"({1e3 / rate:.2f} ms/line, {lines} lines)")
     one = cli_seconds(data[: data.index(b"\n") + 1])
     full = cli_seconds(data)
-    print(f"python -m wam.deploy end to end: {(args.lines - 1) / (full - one):7.0f} lines/s "
-          f"(startup + load {one:.1f} s; {args.lines} lines in {full:.1f} s); goal >= 250")
+    print(f"python -m wam.deploy end to end: {(lines - 1) / (full - one):7.0f} lines/s "
+          f"(startup + load {one:.1f} s; {lines} lines in {full:.1f} s); goal >= 250")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """CLI: ``--lines N`` request lines (default 1000)."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--lines", type=int, default=1000)
+    run(parser.parse_args(argv).lines)
 
 
 if __name__ == "__main__":

@@ -18,10 +18,9 @@ from pathlib import Path
 
 import numpy as np
 import torch as th
-from omegaconf import OmegaConf
 
 from wam.agents.factory import env_kwargs
-from wam.config import validate
+from wam.config import load_run_config
 from wam.deploy import HoldingController
 from wam.deploy.export import export_onnx
 from wam.envs.holding import HoldingEnv
@@ -32,7 +31,7 @@ DEFAULT_POLICY = "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0"
 
 def record_inputs(run: Path, episodes: int) -> list[list[tuple[np.ndarray, dict]]]:
     """Joint angles and base-frame skeletons of ``episodes`` episodes driven by the policy."""
-    cfg = validate(OmegaConf.load(run / "config.yaml"))
+    cfg = load_run_config(run / "config.yaml")
     ctrl = HoldingController.load(run)
     env = HoldingEnv(**env_kwargs(cfg))
     out = []
@@ -71,22 +70,18 @@ def _line(name: str, times: list[float]) -> str:
     return f"{name:34s} median {statistics.median(ms):7.3f} ms   p95 {p95:7.3f} ms   n={len(ms)}"
 
 
-def main() -> None:
-    """Record episodes, export the policy, time both back ends."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--policy", default=DEFAULT_POLICY)
-    parser.add_argument("--episodes", type=int, default=5)
-    parser.add_argument("--repeat", type=int, default=20)
-    args = parser.parse_args()
+def run(iterations: int = 20, policy: str | Path = DEFAULT_POLICY, n_episodes: int = 5) -> None:
+    """Record episodes, export the policy, time both back ends over ``iterations`` passes."""
     th.set_num_threads(1)
-    run = Path(args.policy)
-    episodes = record_inputs(run, args.episodes)
+    run_dir = Path(policy)
+    n_episodes = n_episodes if iterations > 1 else 1
+    episodes = record_inputs(run_dir, n_episodes)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "policy.onnx"
-        export_onnx(run, path)
-        ctrls = {"torch": HoldingController.load(run), "onnx": HoldingController.load(path)}
-    print(f"policy {run}: {args.episodes} episodes x {len(episodes[0])} steps, "
-          f"{args.repeat} passes, 1 thread each")
+        export_onnx(run_dir, path)
+        ctrls = {"torch": HoldingController.load(run_dir), "onnx": HoldingController.load(path)}
+    print(f"policy {run_dir}: {n_episodes} episodes x {len(episodes[0])} steps, "
+          f"{iterations} passes, 1 thread each")
     for name, ctrl in ctrls.items():
         obs = [[ctrl.observe(q, sk) for q, sk in steps] for steps in episodes]
         state: dict = {}
@@ -101,9 +96,19 @@ def main() -> None:
             q, skeleton = episodes[e][t]
             ctrl.step_array(q, skeleton, reset=t == 0)
 
-        print(_line(f"{name}: policy call", time_steps(policy_call, episodes, args.repeat)))
+        print(_line(f"{name}: policy call", time_steps(policy_call, episodes, iterations)))
         print(_line(f"{name}: HoldingController.step", time_steps(controller_step, episodes,
-                                                                  args.repeat)))
+                                                                  iterations)))
+
+
+def main(argv: list[str] | None = None) -> None:
+    """CLI: ``--policy``, ``--episodes``, ``--repeat``."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--policy", default=DEFAULT_POLICY)
+    parser.add_argument("--episodes", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=20)
+    args = parser.parse_args(argv)
+    run(args.repeat, args.policy, args.episodes)
 
 
 if __name__ == "__main__":

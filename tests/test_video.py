@@ -10,12 +10,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-from omegaconf import OmegaConf
 
 pytest.importorskip("imageio_ffmpeg")
 
 from wam.agents.rollout import deterministic_episode  # noqa: E402
-from wam.config import validate  # noqa: E402
+from wam.config import load_run_config  # noqa: E402
 from wam.envs.holding import HoldingEnv  # noqa: E402
 from wam.video import (  # noqa: E402
     EpisodeVideo,
@@ -90,7 +89,7 @@ def test_episode_video_samples_substeps_at_the_frame_rate(tmp_path: Path) -> Non
 
 
 def test_video_protocol_writes_one_video_per_condition(tmp_path: Path) -> None:
-    cfg = validate(OmegaConf.load(SHIPPED / "config.yaml"))
+    cfg = load_run_config(SHIPPED / "config.yaml")
     videos = video_protocol(cfg, ConstantPolicy(-0.3), {"slim": {"body": "slim", "max_steps": 1}},
                             tmp_path, seed=7)
     assert list(videos) == ["slim"]
@@ -132,4 +131,4 @@ def test_transport_bad_video_value_exits_2(cli: Any, tmp_path: Path) -> None:
     proc = cli("transport", f"run_dir='{tmp_path}'", "video=maybe", timeout=60)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: video='maybe'"), proc.stderr
+    assert len(lines) == 1 and lines[0].startswith("error: video=maybe"), proc.stderr

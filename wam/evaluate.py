@@ -35,8 +35,9 @@ from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs as run_env_kwargs
 from wam.agents.factory import make_vec_env
+from wam.agents.manifest import resolve_policy
 from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
-from wam.agents.storage import PolicyFileError, load_run_policy, resolve_policy
+from wam.agents.storage import PolicyFileError, load_run_policy
 from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv

@@ -25,6 +25,7 @@ from sb3_contrib import RecurrentPPO
 
 from wam.agents import storage
 from wam.agents.factory import env_kwargs, make_vec_env
+from wam.agents.manifest import resolve_policy
 from wam.agents.storage import (
     PolicyFileError,
     check_manifest,
@@ -33,7 +34,6 @@ from wam.agents.storage import (
     load_run_policy,
     read_manifest,
     read_member,
-    resolve_policy,
     sha256_file,
     write_manifest,
 )

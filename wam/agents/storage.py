@@ -31,15 +31,14 @@ from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 
+from wam.agents.manifest import read_manifest
+
 POLICY_MEMBER = "policy.pth"
 OPTIMIZER_MEMBER = "policy.optimizer.pth"
 MAX_MEMBER_BYTES = 64 * 2**20
 """Largest uncompressed ``.pth`` entry read (the paper's policy is ~1 MB, its Adam state ~2 MB);
 a bigger entry is refused before it is decompressed (zip bombs)."""
 MODEL_FILE = "final_model.zip"
-MANIFEST_FIELDS = ("name", "run_dir", "sha256", "scenario", "obs")
-SHIPPED_MANIFEST = Path(__file__).resolve().parents[2] / "reports" / "policies.json"
-"""The manifest of the policies shipped with the repository (``reports/policies.json``)."""
 """Fields every record of the shipped-policy manifest has; records may carry more."""
 
 
@@ -211,33 +210,6 @@ def sha256_file(path: str | Path) -> str:
     return digest.hexdigest()
 
 
-def read_manifest(path: str | Path) -> list[dict[str, Any]]:
-    """The records of a shipped-policy manifest (``{"policies": [record, ...]}``).
-
-    Args:
-        path: the manifest JSON.
-
-    Returns:
-        The records; each has at least ``MANIFEST_FIELDS`` (extra fields are kept).
-
-    Raises:
-        ValueError: malformed manifest (one line).
-    """
-    try:
-        data = json.loads(Path(path).read_text())
-    except (OSError, json.JSONDecodeError) as err:
-        raise ValueError(f"{path}: cannot read the policy manifest ({err})") from None
-    records = data.get("policies") if isinstance(data, dict) else None
-    if not isinstance(records, list):
-        raise ValueError(f"{path}: expected {{\"policies\": [...]}}")
-    for i, record in enumerate(records):
-        missing = [f for f in MANIFEST_FIELDS if not isinstance(record, dict) or f not in record]
-        if missing:
-            raise ValueError(f"{path}: policies[{i}] lacks {missing[0]!r}; required: "
-                             f"{', '.join(MANIFEST_FIELDS)}")
-    return records
-
-
 def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[str, Any]:
     """The manifest record of a shipped run: its folder (relative to ``root``), the SHA-256 of
     its ``final_model.zip`` and the scenario and observation of its ``config.yaml``.
@@ -270,25 +242,6 @@ def policy_name(run_dir: str | Path) -> str:
     cfg = load_run_config(Path(run_dir) / "config.yaml")
     name = f"{cfg.scenario.name}-{cfg.domain.name}-{cfg.obs.name}"
     return name if int(cfg.seed) == 0 else f"{name}-seed{int(cfg.seed)}"
-
-
-def resolve_policy(name_or_path: str | Path, manifest: str | Path = SHIPPED_MANIFEST) -> Path:
-    """A run folder, zip or ``.onnx`` file as given, or the run folder of a shipped policy's
-    name in ``manifest``.
-
-    Raises:
-        ValueError: neither an existing path nor a listed name (one line, with the names).
-    """
-    path = Path(name_or_path)
-    if path.exists():
-        return path
-    records = read_manifest(manifest) if Path(manifest).exists() else []
-    for record in records:
-        if record["name"] == str(name_or_path):
-            return Path(manifest).resolve().parent.parent / record["run_dir"]
-    names = ", ".join(r["name"] for r in records) or "none"
-    raise ValueError(f"policy={str(name_or_path)!r} is neither a path nor a shipped policy; "
-                     f"allowed: a run folder, a .zip or .onnx file, or one of: {names}")
 
 
 def write_manifest(path: str | Path, runs: str | Path, root: str | Path) -> list[dict[str, Any]]:

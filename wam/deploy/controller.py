@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from wam.agents.storage import load_model, resolve_policy
+from wam.agents.manifest import resolve_policy
 from wam.config import load_run_config
 from wam.deploy.plausibility import check_skeleton
 from wam.envs import representation
@@ -256,6 +256,8 @@ class HoldingController:
             s = onnx_policy.settings
             return cls(onnx_policy, s["scenario"], s["obs"], s["action_scale"],
                        s["laplacian_graph"])
+
+        from wam.agents.storage import load_model  # torch: not on the ONNX path
 
         zip_path, config = _resolve_paths(policy_path, config_path)
         cfg = load_run_config(config)
