@@ -81,11 +81,20 @@ def generalization_table(frame: pd.DataFrame) -> pd.DataFrame:
             if col in g and g[col].notna().any():
                 values = g[col].dropna()
                 row[f"{col}_mean"] = float(values.mean())
-                row[f"{col}_sd"] = float(values.std(ddof=1)) if len(values) > 1 else 0.0
+                row[f"{col}_sd"] = float(values.std(ddof=1)) if len(values) > 1 else np.nan
                 if col == "open":
                     row["n_controls"] = len(values)
         rows.append(row)
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    if table.empty:
+        return table
+    conditions = list(dict.fromkeys(frame["condition"]))
+    obs_rank = {o: i for i, o in enumerate(OBS_LABELS)}
+    table["_c"] = table["condition"].map(conditions.index)
+    table["_d"] = (table["domain"] != "paper").astype(int)
+    table["_o"] = table["obs"].map(lambda o: obs_rank.get(o, len(obs_rank)))
+    table = table.sort_values(["_c", "_d", "domain", "_o"], kind="stable")
+    return table.drop(columns=["_c", "_d", "_o"]).reset_index(drop=True)
 
 
 def ordering(frame: pd.DataFrame, domain: str, kind: str | None = None) -> dict[str, Any]:
@@ -101,7 +110,7 @@ def ordering(frame: pd.DataFrame, domain: str, kind: str | None = None) -> dict[
     result: dict[str, Any] = {"domain": domain, "kind": kind or "all",
                               "mean": {o: float(means[o].mean()) for o in means},
                               "sd": {o: float(means[o].std(ddof=1)) if means[o].count() > 1
-                                     else 0.0 for o in means},
+                                     else None for o in means},
                               "pairs": {}}
     rng = np.random.default_rng(BOOTSTRAP_SEED)
     obs = [o for o in OBS_LABELS if o in means]
@@ -267,9 +276,14 @@ def _targets(table: pd.DataFrame, t2: pd.DataFrame) -> dict[str, Any]:
 
 
 def _pm(mean: Any, sd: Any) -> str:
+    """``mean ± sd`` in whole points; the mean alone for a single seed."""
     if mean is None:
         return "–"
     return f"{mean:.0f} ± {sd:.0f}" if sd is not None else f"{mean:.0f}"
+
+
+def _pm1(mean: float, sd: float | None) -> str:
+    return f"{mean:.1f} ± {sd:.1f}" if sd is not None else f"{mean:.1f} (one seed)"
 
 
 def markdown_lines(res: dict[str, Any]) -> list[str]:
@@ -297,7 +311,7 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
     lines += ["", "Ordering of the representations (mean closed-loop success over the "
               "conditions; paired bootstrap over seeds, 95 % interval of the difference):", ""]
     for key, o in res["ordering"].items():
-        means = ", ".join(f"{OBS_LABELS.get(k, k)} {v:.1f} ± {o['sd'][k]:.1f}"
+        means = ", ".join(f"{OBS_LABELS.get(k, k)} {_pm1(v, o['sd'][k])}"
                           for k, v in sorted(o["mean"].items(), key=lambda kv: -kv[1]))
         pairs = "; ".join(f"{a.replace('-', ' − ')}: {p['diff']:+.1f} [{p['ci95'][0]:+.1f}, "
                           f"{p['ci95'][1]:+.1f}] (n = {p['n_seeds']})"
