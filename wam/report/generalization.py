@@ -282,6 +282,30 @@ def _pm(mean: Any, sd: Any) -> str:
     return f"{mean:.0f} ± {sd:.0f}" if sd is not None else f"{mean:.0f}"
 
 
+def findings(grid: list[dict[str, Any]]) -> list[str]:
+    """One generated sentence per finding: per training domain × representation, the mean
+    closed-loop success on the extrapolation conditions and how much of it the controls take
+    away (open loop: blind to the episode; shuffled: blind to this person)."""
+    frame = pd.DataFrame(grid)
+    lines = []
+    for (domain, obs), g in frame.groupby(["domain", "obs"], sort=False):
+        ext = g[g["kind"] == "extrapolation"]
+        text = (f"- {OBS_LABELS.get(obs, obs)} trained on `{domain}`: "
+                f"{ext['closed_mean'].mean():.0f} % on the extrapolation conditions "
+                f"(worst {ext.loc[ext['closed_mean'].idxmin(), 'condition']}: "
+                f"{ext['closed_mean'].min():.0f} %)")
+        if "gap_open_mean" in g and g["gap_open_mean"].notna().any():
+            text += (f"; the controls cost it {g['gap_open_mean'].mean():.0f} points open loop "
+                     f"and {g['gap_shuffled_mean'].mean():.0f} shuffled (mean over the grid, "
+                     f"same episodes)")
+        lines.append(text + ".")
+    return lines
+
+
+def _sd(sd: float | None) -> str:
+    return "–" if sd is None else f"{sd:.1f}"
+
+
 def _pm1(mean: float, sd: float | None) -> str:
     return f"{mean:.1f} ± {sd:.1f}" if sd is not None else f"{mean:.1f} (one seed)"
 
@@ -308,6 +332,7 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
             f"{_pm(r.get('shuffled_mean'), r.get('shuffled_sd'))} | "
             f"{_pm(r.get('gap_open_mean'), r.get('gap_open_sd'))} | "
             f"{'–' if scripted is None else f'{scripted:.2f}'} |")
+    lines += ["", *findings(res["grid"])]
     lines += ["", "Ordering of the representations (mean closed-loop success over the "
               "conditions; paired bootstrap over seeds, 95 % interval of the difference):", ""]
     for key, o in res["ordering"].items():
@@ -322,7 +347,7 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
                   "seeds, each seed 5 × 100 episodes):", "",
                   "| obs | condition | mean | s.d. | seeds |", "|---|---|---|---|---|"]
         lines += [f"| {OBS_LABELS.get(r['obs'], r['obs'])} | {r['condition']} | "
-                  f"{r['mean']:.1f} | {(r['std'] or 0):.1f} | {r['count']} |"
+                  f"{r['mean']:.1f} | {_sd(r['std'])} | {r['count']} |"
                   for r in res["table2_wide"]]
     if res.get("noise_wide"):
         lines += ["", "Perception noise (Fig. 8 protocol) for the `wide` policies: final Γ_U and "

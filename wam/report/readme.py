@@ -130,7 +130,8 @@ def _figure(ctx: Context, name: str, caption: str) -> list[str]:
     """A figure of the report with its caption, when the figure was drawn (no lines else)."""
     if name not in ctx.files:
         return []
-    alt = "Fig. " + name.split("_", 1)[0].removeprefix("fig")
+    number = name.split("_", 1)[0].removeprefix("fig")
+    alt = f"Fig. {number}" if number else Path(name).stem.replace("_", " ")
     return [f"![{alt}]({name})", "", caption, ""]
 
 
