@@ -97,3 +97,22 @@ def test_figure_is_written(root: Path, tmp_path: Path) -> None:
     out = tmp_path / "fig" / "generalization.png"
     figure(generalization_table(collect_generalization(root)), out)
     assert out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_results_and_markdown_lines(root: Path) -> None:
+    """``results`` gathers the grid, the orderings and the targets; the section shows a row per
+    condition × group, a finding per group and the targets with their verdicts."""
+    from wam.report.generalization import markdown_lines, results
+
+    res = results(root)
+    assert {(r["condition"], r["domain"], r["obs"]) for r in res["grid"]} == {
+        (c, d, o) for c in ("c1", "c2") for d, o in (("wide", "wl"), ("wide", "pos"),
+                                                     ("paper", "wl"))}
+    assert set(res["ordering"]) == {"wide", "wide/extrapolation", "paper", "paper/extrapolation"}
+    ext = res["targets"]["extrapolation_mean"]
+    assert ext["value"] == pytest.approx(50.0) and ext["met"] is False
+    text = "\n".join(markdown_lines(res))
+    assert "| c1 | extrapolation | wide | W+L | 2 | 62 ± 18 | 50 |" in text
+    assert "- W+L trained on `wide`: 50 % on the extrapolation conditions (worst c2: 38 %)" in text
+    assert "| extrapolation_mean | 50.0 | >= 90 % | 2 | missed |" in text
+    assert markdown_lines({})[0].startswith("- No run has a generalisation evaluation")

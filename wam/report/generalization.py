@@ -295,9 +295,10 @@ def findings(grid: list[dict[str, Any]]) -> list[str]:
                 f"(worst {ext.loc[ext['closed_mean'].idxmin(), 'condition']}: "
                 f"{ext['closed_mean'].min():.0f} %)")
         if "gap_open_mean" in g and g["gap_open_mean"].notna().any():
-            text += (f"; the controls cost it {g['gap_open_mean'].mean():.0f} points open loop "
-                     f"and {g['gap_shuffled_mean'].mean():.0f} shuffled (mean over the grid, "
-                     f"same episodes)")
+            text += f"; the open-loop control costs it {g['gap_open_mean'].mean():.0f} points"
+            if "gap_shuffled_mean" in g and g["gap_shuffled_mean"].notna().any():
+                text += f", the shuffled one {g['gap_shuffled_mean'].mean():.0f}"
+            text += " (mean over the grid, same episodes)"
         lines.append(text + ".")
     return lines
 
