@@ -770,3 +770,28 @@ def test_calibration_section_shows_both_scenarios() -> None:
     assert "Upright, Γ_U:" in text and "Horizontal, Γ_H:" in text
     upright_only = "\n".join(_stage_sections({"calibration": {"results": res}}))
     assert "Horizontal, Γ_H:" not in upright_only
+
+
+def test_episode_videos_are_copied_and_embedded(tmp_path: Path, paper) -> None:
+    """GIFs in a run's eval/videos/ become video_<name>.gif beside README.md, embedded in the
+    videos section; a report without them says how to make them and leaves no stale GIF."""
+    from wam.report.videos import episode_videos
+
+    root = build_runs(tmp_path / "runs")
+    videos = root / "ablation" / "upright-standard-wl-sigma0.0" / "seed=0" / "eval" / "videos"
+    videos.mkdir()
+    (videos / "standard.gif").write_bytes(b"GIF89a-standard")
+    (videos / "transport_drag.gif").write_bytes(b"GIF89a-drag")
+    found = episode_videos(collect(root))
+    assert set(found) == {"standard", "transport_drag"}
+    out = tmp_path / "report"
+    write_report(collect(root), out, {}, expected_obs=OBS, expected_seeds=[0, 1], paper=paper)
+    assert (out / "video_standard.gif").read_bytes() == b"GIF89a-standard"
+    readme = (out / "README.md").read_text()
+    assert "![standard](video_standard.gif)" in readme
+    assert "![transport_drag](video_transport_drag.gif)" in readme
+    for gif in videos.glob("*.gif"):
+        gif.unlink()
+    write_report(collect(root), out, {}, expected_obs=OBS, expected_seeds=[0, 1], paper=paper)
+    assert not list(out.glob("video_*.gif"))
+    assert "No episode videos" in (out / "README.md").read_text()

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import fmt, generalization, markdown, sentences, targets
+from . import fmt, generalization, markdown, sentences, targets, videos
 from .collect import Collection, failed_runs
 from .paper import PaperReference
 from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table, transport_table
@@ -250,6 +250,13 @@ def _transport(ctx: Context) -> list[str]:
                       f"Rendered frames of the first {task} episode (first body){load}, from "
                       f"`{src}`.", ""]
     return lines
+
+
+@section("videos")
+def _videos(ctx: Context) -> list[str]:
+    names = [f.removeprefix(videos.PREFIX).removesuffix(".gif") for f in ctx.files
+             if f.startswith(videos.PREFIX) and f.endswith(".gif")]
+    return videos.markdown_lines(names)
 
 
 @section("generalization")

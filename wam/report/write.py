@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 
 from wam.files import atomic_write_bytes
 
-from . import generalization
+from . import generalization, videos
 from .collect import (
     Collection,
     load_holds,
@@ -122,6 +122,8 @@ def write_report(
     if not ttable.empty:
         payload["table_transport.csv"] = ttable.to_csv(index=False, float_format="%.4f").encode()
         payload["table_transport.md"] = transport_markdown(ttable).encode()
+    for name, gif in videos.episode_videos(collection).items():
+        payload[f"{videos.PREFIX}{name}.gif"] = gif.read_bytes()
     frames = transport_frames(collection)
     for task, png in frames.items():
         payload[f"transport_{task}_frames.png"] = png.read_bytes()
@@ -146,6 +148,9 @@ def write_report(
     for stale in (*FIGURE_FILES, *TABLE_FILES):
         if stale not in payload:
             (out / stale).unlink(missing_ok=True)
+    for old in out.glob(f"{videos.PREFIX}*.gif"):
+        if old.name not in payload:
+            old.unlink(missing_ok=True)
     for old in out.glob("transport_*_frames.png"):
         if old.name not in payload:
             old.unlink(missing_ok=True)
