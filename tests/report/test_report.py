@@ -795,3 +795,15 @@ def test_episode_videos_are_copied_and_embedded(tmp_path: Path, paper) -> None:
     write_report(collect(root), out, {}, expected_obs=OBS, expected_seeds=[0, 1], paper=paper)
     assert not list(out.glob("video_*.gif"))
     assert "No episode videos" in (out / "README.md").read_text()
+
+
+def test_episode_videos_inside_the_report_are_linked_not_copied(tmp_path: Path, paper) -> None:
+    out = tmp_path / "reports"
+    root = build_runs(out / "runs")
+    videos = root / "ablation" / "upright-standard-wl-sigma0.0" / "seed=0" / "eval" / "videos"
+    videos.mkdir()
+    (videos / "stout.gif").write_bytes(b"GIF89a")
+    write_report(collect(root), out, {}, expected_obs=OBS, expected_seeds=[0, 1], paper=paper)
+    assert not list(out.glob("video_*.gif"))
+    link = "runs/ablation/upright-standard-wl-sigma0.0/seed=0/eval/videos/stout.gif"
+    assert f"![stout]({link})" in (out / "README.md").read_text()

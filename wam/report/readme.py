@@ -43,6 +43,7 @@ class Context:
         matrices: its ``matrices.npz`` arrays (None without).
         holds: its ``holds.json`` (None without).
         frames: transport frames per task (``collect.transport_frames``).
+        videos: episode GIFs to embed, name → link relative to the report.
     """
 
     collection: Collection
@@ -54,6 +55,7 @@ class Context:
     matrices: Mapping | None = None
     holds: Mapping | None = None
     frames: Mapping[str, Path] = field(default_factory=dict)
+    videos: Mapping[str, str] = field(default_factory=dict)
 
 
 Section = Callable[[Context], list[str]]
@@ -254,9 +256,7 @@ def _transport(ctx: Context) -> list[str]:
 
 @section("videos")
 def _videos(ctx: Context) -> list[str]:
-    names = [f.removeprefix(videos.PREFIX).removesuffix(".gif") for f in ctx.files
-             if f.startswith(videos.PREFIX) and f.endswith(".gif")]
-    return videos.markdown_lines(names)
+    return videos.markdown_lines(dict(ctx.videos))
 
 
 @section("generalization")

@@ -2,7 +2,9 @@
 
 ``wam.evaluate ... protocols=[video]`` writes ``eval/videos/<condition>.gif`` (each body,
 floating; or horizontal) and ``wam.transport ... video=true`` ``eval/videos/transport_<task>.gif``.
-The report copies them as ``video_<name>.gif`` and embeds them; the MP4s stay in the run folder.
+The report embeds them: by a relative link when the runs are inside the report's folder
+(``reports/runs``, no second copy in git), else copied as ``video_<name>.gif``; the MP4s stay in
+the run folder.
 """
 
 from __future__ import annotations
@@ -30,14 +32,15 @@ def episode_videos(collection: Collection) -> dict[str, Path]:
     return out
 
 
-def markdown_lines(names: list[str]) -> list[str]:
-    """The videos section: each ``video_<name>.gif`` embedded with its name (none: a hint)."""
-    if not names:
+def markdown_lines(links: dict[str, str]) -> list[str]:
+    """The videos section: each GIF (name → link relative to the report) embedded with its
+    name (none: how to make them)."""
+    if not links:
         return ["- No episode videos: `python -m wam.evaluate run_dir=... \"protocols=[video]\"`"
                 " and `python -m wam.transport run_dir=... video=true`.", ""]
     lines = ["Deterministic episodes of the shipped paper-protocol policies, every simulated "
              "substep sampled at 15 frames per second (GIFs at half that rate; the MP4s are in "
              "the runs' `eval/videos/`), Γ and the step drawn on each frame.", ""]
-    for name in names:
-        lines += [f"![{name}]({PREFIX}{name}.gif)", "", f"*{name.replace('_', ' ')}*", ""]
+    for name, link in links.items():
+        lines += [f"![{name}]({link})", "", f"*{name.replace('_', ' ')}*", ""]
     return lines

@@ -122,8 +122,13 @@ def write_report(
     if not ttable.empty:
         payload["table_transport.csv"] = ttable.to_csv(index=False, float_format="%.4f").encode()
         payload["table_transport.md"] = transport_markdown(ttable).encode()
+    video_links: dict[str, str] = {}
     for name, gif in videos.episode_videos(collection).items():
-        payload[f"{videos.PREFIX}{name}.gif"] = gif.read_bytes()
+        if gif.resolve().is_relative_to(out.resolve()):  # reports/runs/...: link, no copy
+            video_links[name] = gif.resolve().relative_to(out.resolve()).as_posix()
+        else:
+            video_links[name] = f"{videos.PREFIX}{name}.gif"
+            payload[video_links[name]] = gif.read_bytes()
     frames = transport_frames(collection)
     for task, png in frames.items():
         payload[f"transport_{task}_frames.png"] = png.read_bytes()
@@ -137,7 +142,7 @@ def write_report(
     meta["wall_time_s"] = float(meta.get("wall_time_s") or 0.0) + time.perf_counter() - start
     readme = build_readme(
         Context(collection, results, paper, list(payload), meta, eval_dir, matrices, holds,
-                frames)
+                frames, video_links)
     )
     payload["README.md"] = readme.encode("utf-8")
 
