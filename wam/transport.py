@@ -132,8 +132,10 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, task: str, episode
     has a fixed seed (by preset, not by position in the list), as in ``wam.evaluate``.
     ``video``: record the first episode (hold and transport) as ``<video>.mp4`` and ``.gif``."""
     from wam.agents.factory import env_kwargs
+    from wam.envs.domain import Domain
 
-    kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"))
+    # the paper's test domain, whatever the policy was trained on (as wam.evaluate)
+    kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"), domain=Domain())
     env = HoldingEnv(**kwargs)
     env.scene = TransportScene.like(env.scene, task, lift_gravcomp, lift_self_support)
     scene = env.scene

@@ -273,11 +273,12 @@ def video_protocol(cfg: Any, model: Any, conditions: Mapping[str, dict], out: Pa
         options: reset options (e.g. ``{"offset": [0, 0]}``, the placement's centre).
     """
     from wam.agents.factory import env_kwargs
+    from wam.envs.domain import Domain
     from wam.envs.holding import HoldingEnv
 
     videos: dict[str, Any] = {}
     for condition, overrides in conditions.items():
-        env = HoldingEnv(**env_kwargs(cfg, **overrides))
+        env = HoldingEnv(**env_kwargs(cfg, **{"domain": Domain(), **overrides}))
         video = EpisodeVideo(env, f"{cfg.scenario.name}, {condition}")
         _, _, _, info = video.run_episode(model, seed, options)
         written = video.finish(out / "videos" / condition)
