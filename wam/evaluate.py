@@ -212,7 +212,7 @@ def main(ecfg: DictConfig) -> None:
         run_dir = resolve_policy(ecfg.run_dir) if ecfg.run_dir is not None else None
     except ValueError:
         run_dir = None
-    if run_dir is None:
+    if run_dir is None or not run_dir.exists():
         print(f"error: run_dir={ecfg.run_dir!r} does not exist; give a run directory, a "
               f"folder of runs (e.g. run_dir=runs/ablation) or a shipped policy's name "
               f"(reports/policies.json)", file=sys.stderr)

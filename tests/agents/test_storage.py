@@ -313,7 +313,10 @@ def test_committed_manifest_pins_the_shipped_policies() -> None:
     records = read_manifest(REPO / "reports" / "policies.json")
     assert {r["run_dir"] for r in records} == {
         "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0",
-        "reports/runs/horizontal/horizontal-standard-wl-sigma0.0/seed=0"}
+        "reports/runs/horizontal/horizontal-standard-wl-sigma0.0/seed=0",
+        "reports/runs/wide/upright-standard-wl-sigma0.0/seed=0"}
+    assert {r["name"] for r in records} == {"upright-paper-wl", "horizontal-paper-wl",
+                                            "upright-wide-wl"}
     assert check_manifest(REPO / "reports" / "policies.json", REPO,
                           published=REPO / "reports" / "runs") == []
 
