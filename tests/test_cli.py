@@ -73,16 +73,6 @@ EVAL_CASES = [
 ]
 
 
-@pytest.mark.parametrize(("override", "words"), EVAL_CASES)
-def test_evaluate_bad_override_is_one_line(cli: Cli, tmp_path: Path, override: str,
-                                           words: list[str]) -> None:
-    run = tmp_path / "run"
-    run.mkdir()
-    proc = cli("evaluate", f"run_dir={run}", override, timeout=180)
-    _assert_one_line(proc, words)
-    assert list(run.iterdir()) == []
-
-
 TRANSPORT_CASES = [
     pytest.param("episodes=abc", ["episodes=abc", "an integer"], marks=slow),
     ("+speed=2", ["speed=2", "not a known key", "task"]),
@@ -92,12 +82,25 @@ TRANSPORT_CASES = [
 ]
 
 
-@pytest.mark.parametrize(("override", "words"), TRANSPORT_CASES)
-def test_transport_bad_override_is_one_line(cli: Cli, tmp_path: Path, override: str,
-                                            words: list[str]) -> None:
+def _with_module(module: str, cases: list) -> list:
+    """``(override, words)`` cases (plain tuples or ``pytest.param``) with ``module`` first."""
+    out = []
+    for case in cases:
+        values, marks = (case.values, case.marks) if hasattr(case, "values") else (case, ())
+        out.append(pytest.param(module, *values, marks=marks, id=f"{module}-{values[0]}"))
+    return out
+
+
+@pytest.mark.parametrize(("module", "override", "words"),
+                         _with_module("evaluate", EVAL_CASES)
+                         + _with_module("transport", TRANSPORT_CASES))
+def test_evaluate_and_transport_bad_override_is_one_line(cli: Cli, tmp_path: Path, module: str,
+                                                         override: str,
+                                                         words: list[str]) -> None:
+    """One error line, exit 2, and nothing written into the run folder."""
     run = tmp_path / "run"
     run.mkdir()
-    proc = cli("transport", f"run_dir={run}", override, timeout=180)
+    proc = cli(module, f"run_dir={run}", override, timeout=180)
     _assert_one_line(proc, words)
     assert list(run.iterdir()) == []
 
