@@ -143,6 +143,7 @@ def test_validate_returns_an_int_seed_and_leaves_the_input(compose_cfg) -> None:
      (["algo.batch_size=100000"], "algo.batch_size"), (["algo.vec_env=threads"], "algo.vec_env"),
      (["scenario.name=sideways"], "scenario"),
      (["env.laplacian_graph=never"], "env.laplacian_graph"),
+     (["env.water=sea"], "env.water"),
      (["algo.lr_schedule=cosine"], "algo.lr_schedule"),
      (["algo.obs_norm=running"], "algo.obs_norm"), (["algo.critic=twin"], "algo.critic"),
      (["domain=wide", "scenario=horizontal"], "domain"),

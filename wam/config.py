@@ -22,6 +22,7 @@ from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import PRESETS, HumanoidParams, make_params
 from wam.sim.motion import MOTIONS, MotionParams
 from wam.sim.scene import SCENARIOS
+from wam.sim.water import WATER_MODES
 
 
 class ConfigError(ValueError):
@@ -88,6 +89,7 @@ class EnvConf:
     linking_ref: float = RewardParams.linking_ref
     controller_max_time: float = ControllerParams.max_time
     laplacian_graph: str = "step"
+    water: str = "anchor"
 
 
 @dataclass
@@ -238,7 +240,7 @@ def domain_of(cfg: DictConfig) -> Domain:
 
 ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant",
               "algo.obs_norm": "none", "algo.critic": "shared", "algo.memory": "lstm",
-              "domain.name": "paper"}
+              "domain.name": "paper", "env.water": "anchor"}
 """Keys added to the schema after runs were first made, with the value those older runs used
 implicitly (which need not be today's default)."""
 
@@ -285,6 +287,7 @@ def validate(cfg: DictConfig) -> DictConfig:
            cfg.env.controller_max_time, "0 < t <= 10 (s)")
     _check(cfg.env.laplacian_graph in GRAPHS, "env.laplacian_graph", cfg.env.laplacian_graph,
            ", ".join(GRAPHS))
+    _check(cfg.env.water in WATER_MODES, "env.water", cfg.env.water, ", ".join(WATER_MODES))
     a = cfg.algo
     _check(a.n_envs >= 1, "algo.n_envs", a.n_envs, ">= 1")
     _check(a.n_steps >= 1, "algo.n_steps", a.n_steps, ">= 1")

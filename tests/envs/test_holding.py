@@ -15,9 +15,12 @@ from gymnasium.utils.env_checker import check_env
 from wam.envs import ENV_IDS, representation
 from wam.envs.holding import HoldingEnv
 from wam.sim.humanoid import PRESETS
-from wam.sim.scene import DEFAULT_PLACEMENTS
+from wam.sim.motion import MOTIONS
+from wam.sim.scene import DEFAULT_PLACEMENTS, SCENARIOS
+from wam.sim.water import WATER_MODES
 
-SCENARIOS = ("upright", "horizontal")
+DRIFT_DOMAIN = {"name": "drift", "drift_prob": 1.0, "drift_distance": [0.10, 0.15],
+                "drift_duration": 1.0, "drift_steps": [2, 6]}
 OBS_KEYS = {"wl": ("writhe", "laplacian"), "w": ("writhe",), "pos": ("positions",)}
 SHAPES = {"upright": ((20, 14), (38, 3)), "horizontal": ((15, 14), (49, 3))}
 STEP_INFO_KEYS = {"linking", "terms", "z_l", "z_r", "success", "settle_time", "settled",
@@ -453,10 +456,12 @@ def test_render_rgb_array_to_png(scenario: str, tmp_path: Any) -> None:
 
 
 # --- robustness --------------------------------------------------------------------------------
-def finite_run(scenario: str, body: str, motion: str, steps: int, seed: int) -> int:
+def finite_run(scenario: str, body: str, motion: str, steps: int, seed: int,
+               water: str = "anchor", domain: str = "paper") -> int:
     """``steps`` random-action steps; asserts finite observations and rewards; returns the
     number of unstable steps."""
-    env = HoldingEnv(scenario=scenario, body=body, motion=motion)
+    env = HoldingEnv(scenario=scenario, body=body, motion=motion, water=water,
+                     domain={"name": domain} if domain != "drift" else DRIFT_DOMAIN)
     obs, _ = env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     unstable = 0
@@ -470,15 +475,26 @@ def finite_run(scenario: str, body: str, motion: str, steps: int, seed: int) -> 
     return unstable
 
 
+@pytest.mark.parametrize("water", WATER_MODES)
 @pytest.mark.parametrize("scenario", SCENARIOS)
-def test_random_actions_stay_finite(scenario: str) -> None:
+def test_random_actions_stay_finite(scenario: str, water: str) -> None:
     for body in ("standard", "slim", "stout"):
-        for motion in ("waves", "floating"):
-            assert finite_run(scenario, body, motion, steps=300, seed=1) == 0, (body, motion)
+        for motion in MOTIONS:
+            assert finite_run(scenario, body, motion, steps=100, seed=1, water=water) == 0, \
+                (body, motion)
+
+
+@pytest.mark.parametrize("water", WATER_MODES)
+def test_random_actions_stay_finite_in_a_drift(water: str) -> None:
+    assert finite_run("upright", "standard", "waves", steps=200, seed=3, water=water,
+                      domain="drift") == 0
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("water", WATER_MODES)
+@pytest.mark.parametrize("motion", MOTIONS)
 @pytest.mark.parametrize("body", sorted(PRESETS))
 @pytest.mark.parametrize("scenario", SCENARIOS)
-def test_random_actions_stay_finite_long(scenario: str, body: str) -> None:
-    assert finite_run(scenario, body, "waves", steps=10_000, seed=2) == 0
+def test_random_actions_stay_finite_long(scenario: str, body: str, motion: str,
+                                         water: str) -> None:
+    assert finite_run(scenario, body, motion, steps=10_000, seed=2, water=water) == 0

@@ -42,6 +42,7 @@ def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
         "controller": ControllerParams(max_time=e.controller_max_time),
         "laplacian_graph": str(e.laplacian_graph),
         "domain": domain_of(cfg),
+        "water": str(e.water),
     }
     kwargs.update(overrides)
     return kwargs

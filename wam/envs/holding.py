@@ -33,6 +33,7 @@ from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import HumanoidParams, make_params
 from wam.sim.motion import Drift, MotionParams
 from wam.sim.scene import DEFAULT_PLACEMENTS, Placement, Scene
+from wam.sim.water import check_water
 
 OBS_MODES = representation.OBS_MODES
 SHAPES = {
@@ -94,6 +95,8 @@ class HoldingEnv(gym.Env):
             ``episode`` (the graph of the episode's first observation, kept for the episode).
         domain: what varies per episode (``wam.envs.domain.Domain`` or a mapping); default the
             paper's protocol (placement in the square and the wave phase only).
+        water: how the water holds the person: ``anchor`` (soft weld to the wave) or
+            ``buoyant`` (buoyancy, drag, weak tether; ``wam.sim.water``).
         render_mode: ``rgb_array`` or ``human``.
     """
 
@@ -114,6 +117,7 @@ class HoldingEnv(gym.Env):
         start_pose: str = "spawn",
         laplacian_graph: str = "step",
         domain: Domain | dict[str, Any] | None = None,
+        water: str = "anchor",
         render_mode: str | None = None,
         render_size: tuple[int, int] = (480, 640),
     ) -> None:
@@ -139,8 +143,10 @@ class HoldingEnv(gym.Env):
         self.body = _as_body(body)
         self.domain = from_dict(domain) if isinstance(domain, dict) else (domain or Domain())
         self.domain.validate(self.max_steps)
+        check_water(water)
+        self.water = water
         self._scene_args = (scenario, _as_motion(motion), controller, placement)
-        self.scene = Scene(self.body, *self._scene_args)
+        self.scene = Scene(self.body, *self._scene_args, water=water)
         self._scene_body = self.body
         self._drift: Drift | None = None
         self._record: dict[str, float] = {}
@@ -209,7 +215,7 @@ class HoldingEnv(gym.Env):
             offset = np.asarray(options["offset"], dtype=float)
         if draw.body != self._scene_body:
             self.close()
-            self.scene = Scene(draw.body, *self._scene_args)
+            self.scene = Scene(draw.body, *self._scene_args, water=self.water)
             self._scene_body = draw.body
         self.scene.reset(self.start_qpos, offset, draw.phase, draw.condition)
         self._drift = draw.drift

@@ -114,6 +114,11 @@ class AnchorMotion:
             pos += self.drift.offset(t - self.drift_t0)
         return pos
 
+    def velocity(self, t: float, h: float = 1e-3) -> np.ndarray:
+        """The anchor's velocity at time ``t`` (central difference over ``h`` seconds): the
+        water's velocity for the buoyant model's drag."""
+        return (self.position(t + h) - self.position(t - h)) / (2 * h)
+
 
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product of quaternions (w, x, y, z)."""

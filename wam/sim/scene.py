@@ -25,6 +25,7 @@ from wam.sim.humanoid import (
     skeleton_curves,
 )
 from wam.sim.motion import AnchorMotion, Drift, MotionParams
+from wam.sim.water import Buoyancy, WaterParams, check_water, waterplane_area
 
 SCENARIOS = ("upright", "horizontal")
 LYING_ARM_ABDUCTION = 0.10
@@ -105,7 +106,10 @@ class Scene:
         controller: low-level joint controller parameters.
         placement: centre and size of the placement square (defaults per scenario).
         weld_solref: MuJoCo ``solref`` of the anchor weld (time constant, damping ratio): how
-            softly the humanoid is held.
+            softly the humanoid is held (``water="anchor"``).
+        water: ``anchor`` (gravity-compensated, softly welded to the wave) or ``buoyant`` (its
+            weight, buoyancy, drag and a weak tether; ``wam.sim.water``).
+        water_params: the buoyant model's constants.
     """
 
     def __init__(
@@ -116,7 +120,11 @@ class Scene:
         controller: ControllerParams | None = None,
         placement: Placement | None = None,
         weld_solref: tuple[float, float] = (0.08, 1.0),
+        water: str = "anchor",
+        water_params: WaterParams | None = None,
     ) -> None:
+        check_water(water)
+        self.water = water
         if scenario not in SCENARIOS:
             raise ValueError(f"scenario={scenario!r} is not known; allowed: {', '.join(SCENARIOS)}")
         humanoid.validate()
@@ -153,6 +161,12 @@ class Scene:
             on_substep=self._drive_anchor,
         )
         self.anchor_motion: AnchorMotion | None = None
+        self.buoyancy = None if water == "anchor" else Buoyancy(
+            m, self.humanoid_body, waterplane_area(humanoid, scenario, water_params or
+                                                   WaterParams()), water_params)
+        self.tethered = True
+        """Buoyant: whether the weak tether holds the person in the placement region (a
+        transport lets go of it, as the anchor mode switches its weld off)."""
 
     def _compile(self, humanoid: HumanoidParams,
                  weld_solref: tuple[float, float]) -> mujoco.MjModel:
@@ -166,8 +180,11 @@ class Scene:
             spec.delete(key)
         anchor = spec.worldbody.add_body(name="anchor", mocap=True)
         anchor.add_site(name="anchor_site", size=[0.02, 0, 0], rgba=[0.2, 0.8, 0.9, 0.4], group=4)
-        add_humanoid(spec, humanoid)
+        person = add_humanoid(spec, humanoid)
         spec.add_exclude(bodyname1="world", bodyname2="humanoid")
+        if self.water == "buoyant":
+            person.gravcomp = 0.0
+            return spec
         weld = spec.add_equality(name="anchor_weld", type=mujoco.mjtEq.mjEQ_WELD,
                                  name1="anchor", name2="humanoid")
         weld.objtype = mujoco.mjtObj.mjOBJ_BODY
@@ -213,9 +230,18 @@ class Scene:
         return report
 
     def _drive_anchor(self) -> None:
-        """Move the mocap anchor to where the waves put it now."""
+        """Move the mocap anchor to where the waves put it now; in buoyant water, apply the
+        water's wrench for the next control check."""
         assert self.anchor_motion is not None
-        self.data.mocap_pos[self.anchor_mocap] = self.anchor_motion.position(self.data.time)
+        d, motion = self.data, self.anchor_motion
+        rest = motion.position(d.time)
+        d.mocap_pos[self.anchor_mocap] = rest
+        if self.buoyancy is not None:
+            pos = d.xpos[self.humanoid_body]
+            if not self.tethered:
+                rest = np.array([pos[0], pos[1], rest[2]])
+            d.xfrc_applied[self.humanoid_body] = self.buoyancy.wrench(
+                d, rest, motion.velocity(d.time), motion.quat, pos)
 
     # --- stepping and reading -------------------------------------------------------------
     def move_arms(self, target: np.ndarray) -> SettleReport:
