@@ -45,8 +45,9 @@ from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
 from wam.generalization import generalization_protocol, load_grid, reachable
 from wam.provenance import git_commit, machine
 from wam.sim.motion import MotionParams
+from wam.sim.water import WATER_MODES
 
-PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization", "video")
+PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization", "video", "water")
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
 
 register_schemas()
@@ -91,6 +92,21 @@ def success_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str,
                 rows.append({"condition": condition, "batch": b, "episode": k,
                              "final_linking": r.linking[-1], "success": int(r.success)})
     return pd.DataFrame(rows)
+
+
+def water_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
+                   batches: int, episodes: int, n_envs: int) -> pd.DataFrame:
+    """The success protocol's conditions (and floating, upright) in every other water model
+    (``wam.sim.water``) than the one the run trained with, on the same seeds as
+    ``success.csv``: rows ``water, condition, batch, episode, final_linking, success``."""
+    groups = [conditions]
+    if cfg.scenario.name == "upright":
+        groups.append({"floating": {"body": "standard", "motion": MotionParams(name="floating")}})
+    frames = [success_protocol(cfg, model, {c: {**o, "water": mode} for c, o in group.items()},
+                               batches, episodes, n_envs).assign(water=mode)
+              for mode in WATER_MODES if mode != cfg.env.water for group in groups]
+    columns = ["water", "condition", "batch", "episode", "final_linking", "success"]
+    return pd.concat(frames, ignore_index=True)[columns]
 
 
 def noise_protocol(cfg: DictConfig, model: RecurrentPPO, sigmas: list[float], episodes: int,
@@ -167,6 +183,9 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
                                        ecfg.n_envs))
     if frames:
         _write_csv(out / "success.csv", pd.concat(frames, ignore_index=True))
+    if "water" in protocols:
+        _write_csv(out / "water.csv", water_protocol(cfg, model, conditions, ecfg.batches,
+                                                     ecfg.episodes, ecfg.n_envs))
     if "noise" in protocols and cfg.scenario.name == "upright":
         _write_csv(out / "noise.csv", noise_protocol(cfg, model, list(ecfg.sigmas),
                                                      ecfg.episodes, ecfg.n_envs))
