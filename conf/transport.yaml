@@ -1,7 +1,7 @@
 # python -m wam.transport "run_dir='runs/default/upright-standard-wl-sigma0.0/seed=0'" task=drag
 # Hold a bobbing humanoid with the trained policy, release it, then transport it (see
-# wam/transport.py): drag = robot slides 1 m back through the water, lift = robot torso rises
-# 0.15 m with the person on a seat under normal gravity (see wam/sim/transport.py).
+# wam/transport_protocol.py): drag = robot slides 1 m back through the water, lift = robot
+# torso rises 0.15 m with the person on a seat under normal gravity (wam/sim/transport_scene.py).
 run_dir: null
 task: drag
 bodies: [standard, slim, stout]

@@ -16,7 +16,8 @@ from wam.envs.reward import RewardParams
 from wam.report import figures, tables
 from wam.sim.humanoid import PRESETS
 from wam.sim.scene import DEFAULT_PLACEMENTS, SCENARIOS
-from wam.sim.transport import CSV_COLUMNS, TASKS
+from wam.sim.transport_scene import TASKS
+from wam.transport_protocol import CSV_COLUMNS
 
 # ``wam.report.collect`` the attribute is the function; the module is this:
 collect_module = importlib.import_module("wam.report.collect")

@@ -18,6 +18,7 @@ also ends the episode (``terminated=True``, ``info["unstable"] = True``).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -95,6 +96,11 @@ class HoldingEnv(gym.Env):
         domain: what varies per episode (``wam.envs.domain.Domain`` or a mapping); default the
             paper's protocol (placement in the square and the wave phase only).
         render_mode: ``rgb_array`` or ``human``.
+        render_size: ``(height, width)`` of ``rgb_array`` images.
+        scene_factory: builds the scene from ``(body, scenario, motion, controller,
+            placement)``, at construction and again whenever an episode draws another body;
+            default ``Scene``. A transport hold passes
+            ``wam.sim.transport_scene.TransportScene.factory(task, ...)``.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 2}
@@ -116,6 +122,7 @@ class HoldingEnv(gym.Env):
         domain: Domain | dict[str, Any] | None = None,
         render_mode: str | None = None,
         render_size: tuple[int, int] = (480, 640),
+        scene_factory: Callable[..., Scene] = Scene,
     ) -> None:
         check_policy_settings(scenario, obs, action_scale, laplacian_graph)
         if not (noise_sigma >= 0.0 and np.isfinite(noise_sigma)):
@@ -140,7 +147,8 @@ class HoldingEnv(gym.Env):
         self.domain = from_dict(domain) if isinstance(domain, dict) else (domain or Domain())
         self.domain.validate(self.max_steps)
         self._scene_args = (scenario, _as_motion(motion), controller, placement)
-        self.scene = Scene(self.body, *self._scene_args)
+        self._scene_factory = scene_factory
+        self.scene = scene_factory(self.body, *self._scene_args)
         self._scene_body = self.body
         self._drift: Drift | None = None
         self._record: dict[str, float] = {}
@@ -209,7 +217,7 @@ class HoldingEnv(gym.Env):
             offset = np.asarray(options["offset"], dtype=float)
         if draw.body != self._scene_body:
             self.close()
-            self.scene = Scene(draw.body, *self._scene_args)
+            self.scene = self._scene_factory(draw.body, *self._scene_args)
             self._scene_body = draw.body
         self.scene.reset(self.start_qpos, offset, draw.phase, draw.condition)
         self._drift = draw.drift

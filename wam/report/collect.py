@@ -21,7 +21,7 @@ import pandas as pd
 import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
-from wam.sim.transport import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
+from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 
 RUN_NAME = re.compile(
     r"^(?P<scenario>[^-]+)-(?P<body>[^-]+)-(?P<obs>[^-]+)-sigma(?P<sigma>[0-9]+(?:\.[0-9]+)?)$"
@@ -52,7 +52,7 @@ RUNS_COLUMNS = [
 SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
 TRANSPORT_COLUMNS = list(TRANSPORT_CSV_COLUMNS)
-"""Columns of ``eval/transport.csv`` (``wam.sim.transport.CSV_COLUMNS``) as a list."""
+"""Columns of ``eval/transport.csv`` (``wam.transport_protocol.CSV_COLUMNS``) as a list."""
 TRANSPORT_OPTIONAL = ("self_support",)
 """Transport columns absent from older files; read as NaN (for a lift: load not recorded)."""
 TRANSPORT_FRAMES = re.compile(r"^transport_(?P<task>[^_/]+)_frames\.png$")

@@ -32,7 +32,7 @@ from scipy import stats
 from wam.envs.representation import OBS_MODES
 from wam.envs.reward import RewardParams
 from wam.sim.humanoid import PRESETS
-from wam.sim.transport import TASKS
+from wam.sim.transport_scene import TASKS
 
 from .collect import Collection, missing_runs, sigma_key
 from .paper import PaperReference, load_paper_reference

@@ -1,10 +1,12 @@
-"""Transport after the hold: does the robot really hold the person, or only wrap its arms?
+"""The transport scene: the holding scene with a mobile robot, water drag and a seat.
 
-The paper shows transport only in pictures. Here it is measured. ``TransportScene`` is the
-holding scene with a mobile robot: the torso body ``base`` (with the pedestal, which moves with
-it) gets a slide joint along x (``base_slide_x``, driven by the position actuator
-``base_drive``) and one along z (``base_slide_z``, actuator ``base_lift``). After the hold,
-``release`` switches the anchor weld off so the humanoid is a free dynamic body, and
+The paper shows transport only in pictures; here it is measured (``wam.transport_protocol``
+holds and transports with a trained policy, ``python -m wam.transport`` is its command line).
+This module is the physics: in ``TransportScene`` the torso body ``base`` (with the pedestal,
+which moves with it) gets a slide joint along x (``base_slide_x``, driven by the position
+actuator ``base_drive``) and one along z (``base_slide_z``, actuator ``base_lift``). After the
+hold, ``wam.sim.transport_moves.release`` switches the anchor weld off so the humanoid is a
+free dynamic body, and
 
 - ``retreat`` (task ``drag``) slides the robot backwards while the arms keep their joint
   targets: a held person is dragged through the water, a merely touched one stays behind;
@@ -44,14 +46,14 @@ Physical model choices (all constants below):
 - The hold-keeping controller keeps, in a lift, a share ``LIFT_SQUEEZE`` of the hold's
   pressing, so friction survives the release (``release(..., squeeze=...)``).
 
-A transport counts as held when the person came along (``drag_result``, ``lift_result``) and
-is still between the arms (``between_arms``).
+A transport counts as held when the person came along and is still between the arms
+(``wam.sim.transport_moves``: ``drag_result``, ``lift_result``, ``between_arms``).
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -63,11 +65,6 @@ from wam.sim.motion import MotionParams
 from wam.sim.scene import EpisodeCondition, Placement, Scene
 
 TASKS = ("drag", "lift")
-CSV_COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
-               "humanoid_displacement", "ratio", "held", "self_support")
-"""Columns of a run's ``eval/transport.csv`` (written by ``python -m wam.transport``, read by
-the report); ``self_support`` is the lift's ``lift_self_support`` (empty for drag), so rows of
-a lift say what load the arms carried."""
 
 DRAG_DAMPING = 30.0
 """Translational water drag on the released humanoid, N·s/m (linear)."""
@@ -113,8 +110,6 @@ SEAT_PARK = (0.0, 5.0, -1.0)
 """Where the seat waits (out of the way) until a lift puts it under the humanoid."""
 
 HUMANOID_THIGHS = ("humanoid_left_thigh", "humanoid_right_thigh")
-SAMPLE_EVERY = 5
-"""Physics steps between two samples of a transport trace (0.02 s)."""
 
 
 def check_lift_shares(lift_gravcomp: float, lift_self_support: float) -> None:
@@ -177,13 +172,28 @@ class TransportScene(Scene):
         self.water_damping = m.dof_damping[self.h_qvel:self.h_qvel + 6].copy()
 
     @classmethod
-    def like(cls, scene: Scene, task: str = "drag", lift_gravcomp: float = 0.0,
-             lift_self_support: float = LIFT_SELF_SUPPORT) -> TransportScene:
-        """A transport scene with the body, scenario, motion, controller and placement of
-        ``scene`` (to swap into an environment built with a plain ``Scene``)."""
-        return cls(scene.humanoid, scene.scenario, scene.motion_params, scene.controller.params,
-                   scene.placement, task=task, lift_gravcomp=lift_gravcomp,
-                   lift_self_support=lift_self_support)
+    def factory(cls, task: str = "drag", lift_gravcomp: float = 0.0,
+                lift_self_support: float = LIFT_SELF_SUPPORT) -> Callable[..., TransportScene]:
+        """A scene factory for ``HoldingEnv(scene_factory=...)``.
+
+        The environment builds its scene from the body, scenario, motion, controller and
+        placement (and rebuilds it when an episode draws another body); this factory makes
+        that scene a transport scene with the given task and weight shares.
+
+        Args:
+            task: ``drag`` or ``lift`` (``TASKS``).
+            lift_gravcomp: see the class docstring.
+            lift_self_support: see the class docstring.
+
+        Returns:
+            ``TransportScene`` with these keywords bound; the arguments are checked now, so a
+            bad value fails before any scene is compiled.
+        """
+        if task not in TASKS:
+            raise ValueError(f"task={task!r} is not known; allowed: {', '.join(TASKS)}")
+        check_lift_shares(lift_gravcomp, lift_self_support)
+        return functools.partial(cls, task=task, lift_gravcomp=lift_gravcomp,
+                                 lift_self_support=lift_self_support)
 
     @property
     def lift_weight_share(self) -> float:
@@ -270,172 +280,5 @@ class TransportScene(Scene):
         return np.array([lows_arr[:, 0].mean(), lows_arr[:, 1].mean(), lows_arr[:, 2].min()])
 
 
-@dataclass
-class TransportTrace:
-    """Time series of one transport, sampled every ``SAMPLE_EVERY`` physics steps.
-
-    ``base`` is the robot torso origin, ``torso`` the centre of the humanoid's torso box and
-    ``origin`` the humanoid's body origin (its shoulder centre), world frame, ``(n, 3)`` each;
-    ``seat`` the number of humanoid–seat/floor contacts.
-    """
-
-    t: np.ndarray
-    base: np.ndarray
-    torso: np.ndarray
-    origin: np.ndarray
-    seat: np.ndarray
-
-    @property
-    def base_x(self) -> np.ndarray:
-        """Robot base x over time."""
-        return self.base[:, 0]
-
-    @property
-    def torso_x(self) -> np.ndarray:
-        """Humanoid torso x over time."""
-        return self.torso[:, 0]
-
-    @property
-    def torso_z(self) -> np.ndarray:
-        """Humanoid torso z over time."""
-        return self.torso[:, 2]
-
-
-@dataclass(frozen=True)
-class TransportResult:
-    """Did the person come along? Displacements along the transport direction (m)."""
-
-    robot_displacement: float
-    humanoid_displacement: float
-    ratio: float
-    held: bool
-    seat_contact_lost: bool | None = None
-
-
-def release(scene: TransportScene, freeze_arms: bool = False, squeeze: float = 0.0) -> None:
-    """Switch the anchor weld off: the humanoid becomes a free dynamic body.
-
-    ``drag``: it keeps its gravity compensation (a floating person is neutrally buoyant).
-    ``lift``: it is at rest and out of the water (velocity zeroed, no drag), a static seat is
-    put with its top at the thighs' lowest point (``SEAT_PRESS`` above it), and the arms get
-    the share ``lift_weight_share`` of its weight (the rest is its legs' and the
-    ``lift_gravcomp`` probe's).
-    The arms keep their joint targets, which a pressing hold has not reached; with
-    ``freeze_arms`` the targets become the measured joint angles instead (hold where they are),
-    moved the fraction ``squeeze`` of the way back to the old targets: the arms keep that share
-    of the hold's pressing (see ``LIFT_SQUEEZE``).
-    """
-    if not 0.0 <= squeeze <= 1.0:
-        raise ValueError(f"squeeze={squeeze!r} out of range; allowed [0, 1]")
-    m, d = scene.model, scene.data
-    d.eq_active[scene.weld] = 0
-    if freeze_arms:
-        q = d.qpos[scene.qpos_idx]
-        d.ctrl[scene.act_idx] = q + squeeze * (d.ctrl[scene.act_idx] - q)
-    if scene.task == "lift":
-        d.qvel[scene.h_qvel:scene.h_qvel + 6] = 0.0
-        m.dof_damping[scene.h_qvel:scene.h_qvel + 6] = 0.0
-        bottom = scene.thigh_bottom()
-        top = float(bottom[2]) + SEAT_PRESS
-        d.mocap_pos[scene.seat_mocap] = [bottom[0], bottom[1], top - SEAT_HALF[2]]
-        m.body_gravcomp[scene.humanoid_body] = scene.lift_self_support + scene.lift_gravcomp
-    mujoco.mj_forward(m, d)
-
-
-def min_jerk(tau: np.ndarray | float) -> np.ndarray | float:
-    """Smooth 0 → 1 profile with zero velocity and acceleration at both ends."""
-    tau = np.clip(tau, 0.0, 1.0)
-    return tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
-
-
-def _drive(scene: TransportScene, actuator: int, qpos: int, delta: float, duration: float,
-           hold: float, callback: Callable[[TransportScene], None] | None,
-           delay: float = 0.0) -> TransportTrace:
-    """Wait ``delay`` s, then move one base joint by ``delta`` along a minimum-jerk profile and
-    hold ``hold`` s; arms keep their ctrl. Samples the trace (from the call, i.e. including the
-    wait) and calls ``callback`` at every sample."""
-    m, d = scene.model, scene.data
-    start, t0 = float(d.qpos[qpos]), d.time
-    n_steps = int(round((delay + duration + hold) / m.opt.timestep))
-    rows: list[tuple[float, np.ndarray, np.ndarray, np.ndarray, int]] = []
-
-    def sample() -> None:
-        rows.append((d.time - t0, scene.base_position(), scene.torso_position(),
-                     scene.humanoid_pose()[0], scene.seat_contacts()))
-        if callback is not None:
-            callback(scene)
-
-    sample()
-    for step in range(1, n_steps + 1):
-        d.ctrl[actuator] = start + delta * float(min_jerk((d.time - t0 - delay) / duration))
-        scene.controller.on_substep()
-        mujoco.mj_step(m, d)
-        if step % SAMPLE_EVERY == 0 or step == n_steps:
-            sample()
-    return TransportTrace(*(np.array([r[i] for r in rows]) for i in range(5)))
-
-
-def retreat(scene: TransportScene, distance: float = 1.0, duration: float = 3.0,
-            hold: float = 1.0,
-            callback: Callable[[TransportScene], None] | None = None) -> TransportTrace:
-    """Slide the robot ``distance`` m backwards (−x) in ``duration`` s, then hold ``hold`` s,
-    the arms keeping their last joint targets; returns the trace."""
-    return _drive(scene, scene.drive_act, scene.slide_x, -distance, duration, hold, callback)
-
-
-def settle(scene: TransportScene, seconds: float) -> None:
-    """Let the scene run ``seconds`` with every ctrl unchanged (e.g. a released person
-    settling on the seat)."""
-    for _ in range(int(round(seconds / scene.model.opt.timestep))):
-        scene.controller.on_substep()
-        mujoco.mj_step(scene.model, scene.data)
-
-
-def lift(scene: TransportScene, height: float = 0.15, duration: float = 2.0, hold: float = 1.0,
-         settle_time: float = 0.5,
-         callback: Callable[[TransportScene], None] | None = None) -> TransportTrace:
-    """Let the released person settle on the seat for ``settle_time`` s, then raise the robot
-    torso ``height`` m in ``duration`` s and hold ``hold`` s; the arms keep their targets.
-    Returns the trace from the release (seated on the seat that ``release`` put under it), so
-    a person the arms carry off the seat already while settling still counts as lifted."""
-    return _drive(scene, scene.lift_act, scene.slide_z, height, duration, hold, callback,
-                  delay=settle_time)
-
-
-def between_arms(trace: TransportTrace, tolerance: float = 0.2) -> bool:
-    """True when the humanoid is still between the arms at the end: relative to the robot base
-    its origin (shoulder centre, where the arms hold it) is at most ``tolerance`` m further out
-    (+x) than at the start (not left behind; closer is fine, the robot's torso bounds it) and
-    moved at most ``tolerance`` m sideways and up or down (not slipped or squeezed out)."""
-    rel = trace.origin - trace.base
-    shift = rel[-1] - rel[0]
-    return bool(shift[0] <= tolerance and abs(shift[1]) <= tolerance
-                and abs(shift[2]) <= tolerance)
-
-
-def drag_result(trace: TransportTrace, min_ratio: float = 0.8,
-                tolerance: float = 0.2) -> TransportResult:
-    """Score a retreat: held when the torso moved back at least ``min_ratio`` as far as the
-    robot and stayed between the arms (see ``between_arms``)."""
-    robot = float(trace.base_x[0] - trace.base_x[-1])
-    human = float(trace.torso_x[0] - trace.torso_x[-1])
-    ratio = human / robot if abs(robot) > 1e-6 else float("nan")
-    held = bool(ratio >= min_ratio and between_arms(trace, tolerance))
-    return TransportResult(robot, human, ratio, held)
-
-
-def lift_result(trace: TransportTrace, min_rise: float = 0.10,
-                tolerance: float = 0.2) -> TransportResult:
-    """Score a lift: held when the torso rose ``min_rise`` m, the seat contact of the start
-    (the release, see ``lift``) is lost at the end and the humanoid is still between the arms."""
-    robot = float(trace.base[-1, 2] - trace.base[0, 2])
-    human = float(trace.torso_z[-1] - trace.torso_z[0])
-    ratio = human / robot if abs(robot) > 1e-6 else float("nan")
-    lost = bool(trace.seat[0] > 0 and trace.seat[-1] == 0)
-    held = bool(human >= min_rise and lost and between_arms(trace, tolerance))
-    return TransportResult(robot, human, ratio, held, lost)
-
-
-__all__ = ["TransportScene", "TransportTrace", "TransportResult", "TASKS", "release", "retreat",
-           "lift", "settle", "between_arms", "drag_result", "lift_result", "min_jerk",
-           "check_lift_shares", "DRAG_DAMPING", "LIFT_SELF_SUPPORT", "LIFT_SQUEEZE"]
+__all__ = ["TransportScene", "TASKS", "check_lift_shares", "DRAG_DAMPING", "DRAG_ROT_DAMPING",
+           "LIFT_SELF_SUPPORT", "LIFT_SQUEEZE", "SEAT_HALF", "SEAT_PRESS", "SEAT_PARK"]

@@ -1,0 +1,419 @@
+"""The transport protocol: hold with a trained policy, release, transport, score, write.
+
+For each body, the trained policy holds a bobbing (waves) humanoid deterministically for its
+``max_steps`` steps in the paper's test domain, exactly as in ``wam.evaluate``; the final Γ_U
+and Γ-success (Γ > Γ_ref) are recorded. Then the anchor weld is released and the robot
+transports the person (``wam.sim.transport_moves``). The environment is an ordinary
+``HoldingEnv`` built with a ``TransportScene`` (``TransportScene.factory``) of the same body,
+motion, controller and placement, so the hold is the one the policy was trained on.
+
+``transport_run`` writes ``<run_dir>/eval/transport.csv`` (columns ``CSV_COLUMNS``; rows of
+other tasks and of lifts at other self-supports are kept), the displacement plot
+``eval/<stem>.png`` and the first episode's frames ``eval/<stem>_frames.png`` (``output_stem``).
+The command line is ``python -m wam.transport`` (``wam/transport.py``); the scene and its
+physics are ``wam.sim.transport_scene``.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from wam.files import atomic_write_bytes, atomic_write_text
+from wam.sim.humanoid import PRESETS
+from wam.sim.motion import MotionParams
+from wam.sim.transport_moves import (
+    TransportResult,
+    TransportTrace,
+    drag_result,
+    lift,
+    lift_result,
+    release,
+    retreat,
+)
+from wam.sim.transport_scene import (
+    LIFT_SELF_SUPPORT,
+    LIFT_SQUEEZE,
+    TASKS,
+    TransportScene,
+    check_lift_shares,
+)
+
+if TYPE_CHECKING:  # torch and the env: imported when a transport runs, not for the columns
+    from omegaconf import DictConfig
+    from sb3_contrib import RecurrentPPO
+
+    from wam.envs.holding import HoldingEnv
+
+CSV_COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
+               "humanoid_displacement", "ratio", "held", "self_support")
+"""Columns of a run's ``eval/transport.csv`` (written here, read by the report);
+``self_support`` is the lift's ``lift_self_support`` (empty for drag), so rows of a lift say
+what load the arms carried."""
+LEGACY_COLUMNS = CSV_COLUMNS[:-1]
+"""The columns of a ``transport.csv`` written before ``self_support`` was recorded."""
+TRANSPORT_SEED = 5_000_000
+FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
+"""Seconds after the release at which frames are rendered (the lift starts 0.5 s after it)."""
+FRAME_SIZE = (360, 480)
+
+
+@dataclass(frozen=True)
+class TransportSettings:
+    """What one transport protocol does with each body (``conf/transport.yaml``'s keys).
+
+    Attributes:
+        task: ``drag`` (slide the robot 1 m backwards through the water) or ``lift`` (raise
+            its torso 0.15 m with the person seated under normal gravity); see ``TASKS``.
+        episodes: holds (and transports) per body, >= 1.
+        lift_self_support: lift only, share of its weight the person carries on its legs.
+        lift_gravcomp: lift only, share of the weight compensated on top (a probe).
+        lift_squeeze: lift only, with ``hold_keeping``, share of the hold's pressing the arms
+            keep after release, in [0, 1].
+        hold_keeping: at release the arms hold where they are (targets = measured angles)
+            instead of keeping the policy's last targets, which usually lie inside the body.
+
+    Raises:
+        ValueError: one line naming the bad key, its value and what is allowed.
+    """
+
+    task: str = "drag"
+    episodes: int = 50
+    lift_self_support: float = LIFT_SELF_SUPPORT
+    lift_gravcomp: float = 0.0
+    lift_squeeze: float = LIFT_SQUEEZE
+    hold_keeping: bool = True
+
+    def __post_init__(self) -> None:
+        if self.task not in TASKS:
+            raise ValueError(f"task={self.task!r} is not known; allowed: {', '.join(TASKS)}")
+        if isinstance(self.episodes, bool) or not (isinstance(self.episodes, int)
+                                                   and self.episodes >= 1):
+            raise ValueError(f"episodes={self.episodes!r} must be an integer >= 1")
+        check_lift_shares(self.lift_gravcomp, self.lift_self_support)
+        if not 0.0 <= self.lift_squeeze <= 1.0:
+            raise ValueError(f"lift_squeeze={self.lift_squeeze!r} out of range; allowed [0, 1]")
+
+    @classmethod
+    def from_conf(cls, tcfg: DictConfig) -> TransportSettings:
+        """The settings of a ``python -m wam.transport`` config (checked).
+
+        Args:
+            tcfg: the composed ``conf/transport.yaml``.
+
+        Returns:
+            The settings, with ``episodes`` as given (not coerced, so a float is refused).
+        """
+        return cls(task=str(tcfg.task), episodes=tcfg.episodes,
+                   lift_self_support=float(tcfg.lift_self_support),
+                   lift_gravcomp=float(tcfg.lift_gravcomp),
+                   lift_squeeze=float(tcfg.lift_squeeze), hold_keeping=bool(tcfg.hold_keeping))
+
+    @property
+    def stem(self) -> str:
+        """Name stem of the plot and frames of this protocol (``output_stem``)."""
+        return output_stem(self.task, self.lift_self_support)
+
+    @property
+    def self_support(self) -> float:
+        """The ``self_support`` recorded in the CSV: the lift's share, NaN for a drag."""
+        return self.lift_self_support if self.task == "lift" else np.nan
+
+
+class _FrameGrabber:
+    """Renders the scene from a fixed side camera at the trace samples nearest ``times``."""
+
+    def __init__(self, scene: TransportScene, times: tuple[float, ...], task: str) -> None:
+        import mujoco
+
+        self.renderer = mujoco.Renderer(scene.model, *FRAME_SIZE)
+        self.camera = mujoco.MjvCamera()
+        lookat = (scene.base_position() + scene.torso_position()) / 2
+        if task == "drag":
+            lookat[0] -= 0.5
+        lookat[2] = 1.1
+        self.camera.lookat[:] = lookat
+        self.camera.distance = 3.4 if task == "drag" else 2.5
+        self.camera.azimuth, self.camera.elevation = 90.0, -10.0
+        self.times, self.t0 = list(times), scene.data.time
+        self.frames: list[tuple[float, np.ndarray]] = []
+
+    def __call__(self, scene: TransportScene) -> None:
+        from wam.sim.render import render_frame
+
+        t = scene.data.time - self.t0
+        if self.times and t >= self.times[0] - 1e-9:
+            self.times.pop(0)
+            self.frames.append((t, render_frame(self.renderer, scene, False, self.camera)))
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
+    """One deterministic holding episode; returns its final info."""
+    from wam.agents.rollout import deterministic_episode
+
+    return deterministic_episode(model, env, seed)[3]
+
+
+def carry(scene: TransportScene, settings: TransportSettings,
+          callback: Callable[[TransportScene], None] | None = None
+          ) -> tuple[TransportTrace, TransportResult]:
+    """Release the held humanoid and run the task's transport.
+
+    Args:
+        scene: the transport scene at the end of a hold.
+        settings: the task; ``hold_keeping`` holds the arms where they are at release
+            (targets = measured angles) instead of keeping the policy's last targets, which
+            usually lie inside the body; in a lift the arms keep the share ``lift_squeeze`` of
+            the hold's pressing.
+        callback: called with the scene at every sample of the trace (e.g. to render frames).
+
+    Returns:
+        The transport's trace and its score.
+    """
+    if settings.task == "drag":
+        release(scene, freeze_arms=settings.hold_keeping)
+        trace = retreat(scene, callback=callback)
+        return trace, drag_result(trace)
+    release(scene, freeze_arms=settings.hold_keeping, squeeze=settings.lift_squeeze)
+    trace = lift(scene, callback=callback)
+    return trace, lift_result(trace)
+
+
+def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: TransportSettings, *,
+             grab_frames: bool = False, video: Path | None = None
+             ) -> tuple[list[dict[str, Any]], TransportTrace | None, list]:
+    """Hold and transport ``settings.episodes`` times with one body.
+
+    Episode ``k`` of a body has a fixed seed (by preset, not by position in the list), as in
+    ``wam.evaluate``, and the paper's test domain whatever the policy was trained on.
+
+    Args:
+        cfg: the run's config (``config.yaml``).
+        model: the run's policy.
+        body: a preset name of ``PRESETS``.
+        settings: task, episodes and release settings.
+        grab_frames: render frames of the first episode's transport.
+        video: record the first episode (hold and transport) as ``<video>.mp4`` and ``.gif``.
+
+    Returns:
+        The CSV rows (``CSV_COLUMNS``), the first transported episode's trace (None if every
+        hold was unstable) and the first episode's rendered frames (empty unless
+        ``grab_frames``).
+    """
+    from wam.agents.factory import env_kwargs
+    from wam.envs.domain import Domain
+    from wam.envs.holding import HoldingEnv
+
+    task = settings.task
+    # the paper's test domain, whatever the policy was trained on (as wam.evaluate)
+    kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"), domain=Domain())
+    env = HoldingEnv(**kwargs, scene_factory=TransportScene.factory(
+        task, settings.lift_gravcomp, settings.lift_self_support))
+    scene = env.scene
+    assert isinstance(scene, TransportScene)
+    rows, first_trace, frames = [], None, []
+    for k in range(settings.episodes):
+        seed = TRANSPORT_SEED + 1000 * list(PRESETS).index(body) + k
+        recorder = None
+        if video is not None and k == 0:
+            from wam.video import EpisodeVideo
+
+            recorder = EpisodeVideo(env, f"{task}, {body}", follow=True)
+            info = recorder.run_episode(model, seed)[3]
+        else:
+            info = _hold(env, model, seed)
+        row: dict[str, Any] = {"task": task, "body": body, "episode": k,
+                               "final_linking": float(info["linking"]),
+                               "gamma_success": int(bool(info["success"])),
+                               "self_support": settings.self_support}
+        if info.get("unstable", False):
+            row.update(robot_displacement=np.nan, humanoid_displacement=np.nan, ratio=np.nan,
+                       held=0)
+            rows.append(row)
+            if recorder is not None and video is not None:
+                recorder.finish(video)
+            continue
+        grabber = None
+        if grab_frames and k == 0:
+            try:
+                grabber = _FrameGrabber(scene, FRAME_TIMES[task], task)
+            except Exception as err:  # no OpenGL on this machine: keep the numbers
+                print(f"warning: cannot render frames: {err}", file=sys.stderr)
+        if recorder is not None:
+            recorder.start_phase(task)
+            with recorder.recording():
+                trace, result = carry(scene, settings, grabber)
+            if video is not None:
+                recorder.finish(video)
+        else:
+            trace, result = carry(scene, settings, grabber)
+        if grabber is not None:
+            frames = grabber.frames
+            grabber.close()
+        if first_trace is None:
+            first_trace = trace
+        row.update(robot_displacement=result.robot_displacement,
+                   humanoid_displacement=result.humanoid_displacement, ratio=result.ratio,
+                   held=int(result.held))
+        rows.append(row)
+    env.close()
+    return rows, first_trace, frames
+
+
+def summarize(frame: pd.DataFrame) -> list[str]:
+    """One line per body: Γ-successful holds that also hold physically, and the
+    point-biserial correlation of final Γ_U with physical holding ("n/a" if undefined)."""
+    lines = []
+    for body, group in frame.groupby("body", sort=False):
+        good = group[group["gamma_success"] == 1]
+        frac = (f"{int(good['held'].sum())}/{len(good)} = {good['held'].mean():.0%}"
+                if len(good) else "n/a (no Γ-successful hold)")
+        held = group["held"].to_numpy(dtype=float)
+        linking = group["final_linking"].to_numpy(dtype=float)
+        corr = float("nan")
+        if 0 < held.sum() < len(held) and np.ptp(linking) > 0:
+            corr = float(np.corrcoef(linking, held)[0, 1])
+        corr_s = "n/a" if np.isnan(corr) else f"{corr:+.2f}"
+        lines.append(f"{body}: Γ-success {int(group['gamma_success'].sum())}/{len(group)}, "
+                     f"held {int(group['held'].sum())}/{len(group)}; Γ-successful holds that "
+                     f"hold physically: {frac}; corr(Γ_U, held) = {corr_s}")
+    return lines
+
+
+def _png_bytes(fig: Any) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return buf.getvalue()
+
+
+def plot_traces(traces: dict[str, TransportTrace], task: str, path: Path) -> None:
+    """Robot and humanoid displacement over time, first episode of each body."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    axis, sign = (0, -1.0) if task == "drag" else (2, 1.0)
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for i, (body, tr) in enumerate(traces.items()):
+        color = f"C{i}"
+        ax.plot(tr.t, sign * (tr.base[:, axis] - tr.base[0, axis]), color=color, ls="--",
+                label=f"robot ({body})")
+        ax.plot(tr.t, sign * (tr.torso[:, axis] - tr.torso[0, axis]), color=color,
+                label=f"humanoid torso ({body})")
+    ax.set_xlabel("time after release (s)")
+    ax.set_ylabel("backward displacement (m)" if task == "drag" else "rise (m)")
+    ax.set_title(f"transport: {task}, first episode per body")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    atomic_write_bytes(path, _png_bytes(fig))
+    plt.close(fig)
+
+
+def stitch_frames(frames: list[tuple[float, np.ndarray]], title: str, path: Path) -> None:
+    """The rendered frames side by side, each labelled with its time, in one PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(frames), figsize=(3.2 * len(frames), 2.8))
+    for ax, (t, image) in zip(np.atleast_1d(axes), frames, strict=True):
+        ax.imshow(image)
+        ax.set_title(f"t = {t:.1f} s", fontsize=9)
+        ax.axis("off")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    atomic_write_bytes(path, _png_bytes(fig))
+    plt.close(fig)
+
+
+def output_stem(task: str, self_support: float = LIFT_SELF_SUPPORT) -> str:
+    """Name stem of a run's plot and frames: ``transport_<task>`` for a drag and a lift at the
+    default ``LIFT_SELF_SUPPORT``; a lift at another self-support gets ``-full`` (0, full weight)
+    or ``-ss<percent>``, so that it does not replace the default lift's files."""
+    if task != "lift" or math.isclose(self_support, LIFT_SELF_SUPPORT):
+        return f"transport_{task}"
+    if self_support == 0.0:
+        return "transport_lift-full"
+    return f"transport_lift-ss{100 * self_support:g}"
+
+
+def _load_keys(frame: pd.DataFrame) -> list[tuple[str, float | None]]:
+    """Per row, what a rerun replaces: the task and, for a lift, the self-support (rounded;
+    None when not recorded, like NaN for drag, whose rows are keyed by the task alone)."""
+    return [(str(task), None if task != "lift" or pd.isna(support)
+             else round(float(support), 6))
+            for task, support in zip(frame["task"], frame["self_support"], strict=True)]
+
+
+def write_csv(path: Path, frame: pd.DataFrame) -> None:
+    """Atomically write ``frame``, keeping the rows already in the file of other tasks and of
+    lifts at other self-supports. Rows of a file without the ``self_support`` column are read
+    with it empty; such lift rows, whose load is unknown, are replaced by any new lift rows."""
+    if path.exists():
+        old = pd.read_csv(path)
+        if list(old.columns) in (list(CSV_COLUMNS), list(LEGACY_COLUMNS)):
+            old = old.reindex(columns=list(CSV_COLUMNS))
+            new = set(_load_keys(frame))
+            lift = any(task == "lift" for task, _ in new)
+            keep = [key not in new and not (lift and key == ("lift", None))
+                    for key in _load_keys(old)]
+            frame = pd.concat([old[np.array(keep, dtype=bool)], frame], ignore_index=True)
+    atomic_write_text(path, frame.to_csv(index=False))
+
+
+def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
+                  frames: bool = True, video: bool = False) -> pd.DataFrame:
+    """Hold and transport with every body; write the outputs into ``<run_dir>/eval``.
+
+    Args:
+        run_dir: a trained run (``config.yaml``, ``final_model.zip``).
+        settings: the task and its settings.
+        bodies: preset names, in order.
+        frames: render the first body's first episode into ``eval/<stem>_frames.png``.
+        video: record the first body's first episode into ``eval/videos/<stem>.mp4``.
+
+    Returns:
+        The new rows (``CSV_COLUMNS``); ``eval/transport.csv`` also keeps the old rows of
+        other tasks and loads (``write_csv``).
+    """
+    # Imported here (torch, stable-baselines3) so that bad arguments fail without the wait.
+    from wam.evaluate import load_run
+
+    cfg, model = load_run(run_dir)
+    out = run_dir / "eval"
+    out.mkdir(exist_ok=True)
+    task = settings.task
+    rows: list[dict[str, Any]] = []
+    traces: dict[str, TransportTrace] = {}
+    stem = settings.stem
+    for i, body in enumerate(bodies):
+        body_rows, trace, body_frames = run_body(
+            cfg, model, body, settings, grab_frames=frames and i == 0,
+            video=out / "videos" / stem if video and i == 0 else None)
+        rows += body_rows
+        if trace is not None:
+            traces[body] = trace
+        if body_frames:
+            held = "held" if body_rows[0]["held"] else "not held"
+            load = f", self-support {settings.lift_self_support:.0%}" if task == "lift" else ""
+            stitch_frames(body_frames, f"{task}, {body}, episode 0 (Γ_U = "
+                          f"{body_rows[0]['final_linking']:.2f}, {held}{load})",
+                          out / f"{stem}_frames.png")
+    frame = pd.DataFrame(rows, columns=list(CSV_COLUMNS))
+    write_csv(out / "transport.csv", frame)
+    if traces:
+        plot_traces(traces, task, out / f"{stem}.png")
+    return frame
