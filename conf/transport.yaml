@@ -1,7 +1,8 @@
 # python -m wam.transport "run_dir='runs/default/upright-standard-wl-sigma0.0/seed=0'" task=drag
 # Hold a bobbing humanoid with the trained policy, release it, then transport it (see
 # wam/transport_protocol.py): drag = robot slides 1 m back through the water, lift = robot
-# torso rises 0.15 m with the person on a seat under normal gravity (wam/sim/transport_scene.py).
+# torso rises 0.15 m with the person on a seat under normal gravity, cradle = torso rises 0.15 m
+# with a person floating on their back in buoyant water (wam/sim/transport_scene.py).
 run_dir: null
 task: drag
 bodies: [standard, slim, stout]
@@ -20,6 +21,10 @@ lift_squeeze: 0.25
 # hold-keeping controller); false: they keep the policy's last targets, which lie inside the
 # body and push a released, weightless person up and out.
 hold_keeping: true
+# the water model of the hold and the transport (wam/sim/water.py): null = the run's env.water,
+# anchor or buoyant; task=cradle (lift a person floating on their back out of the water) needs
+# buoyant
+water: null
 # render frames of the first body's first episode into eval/<stem>_frames.png, stem =
 # transport_drag, transport_lift (default self-support), transport_lift-full (self-support 0)
 # or transport_lift-ss<percent> (any other share); the displacement plot is eval/<stem>.png

@@ -18,6 +18,7 @@ from wam.envs.holding import HoldingEnv
 from wam.report.collect import TRANSPORT_FRAMES
 from wam.sim.scene import Scene
 from wam.sim.transport_scene import LIFT_SELF_SUPPORT, TransportScene
+from wam.sim.water import WaterParams
 from wam.transport_protocol import (
     CSV_COLUMNS,
     LEGACY_COLUMNS,
@@ -112,13 +113,24 @@ def test_write_csv_keeps_both_lift_supports(tmp_path: Path) -> None:
 
 def test_write_csv_reads_a_file_without_self_support(tmp_path: Path) -> None:
     path = tmp_path / "transport.csv"
-    legacy = pd.DataFrame([{**dict.fromkeys(LEGACY_COLUMNS, 0), "task": task, "episode": k}
+    legacy = pd.DataFrame([{**dict.fromkeys(LEGACY_COLUMNS[0], 0), "task": task, "episode": k}
                            for k, task in enumerate(("drag", "lift"))])
     legacy.to_csv(path, index=False)
     write_csv(path, _rows("drag", 5))
     assert _stored(path) == [("drag", 5, -1), ("lift", 1, -1)]
     write_csv(path, _rows("lift", 6, 0.0))  # a lift of unknown load gives way to any new lift
     assert _stored(path) == [("drag", 5, -1), ("lift", 6, 0.0)]
+
+
+def test_write_csv_keeps_a_file_without_the_cradle_columns(tmp_path: Path) -> None:
+    path = tmp_path / "transport.csv"
+    old = pd.DataFrame([{**dict.fromkeys(LEGACY_COLUMNS[1], 0), "task": "drag", "episode": 0,
+                         "self_support": math.nan}])
+    old.to_csv(path, index=False)
+    write_csv(path, _rows("cradle", 1))
+    frame = pd.read_csv(path)
+    assert list(frame.columns) == list(COLUMNS)
+    assert frame["task"].tolist() == ["drag", "cradle"]
 
 
 @pytest.mark.parametrize(("task", "support", "stem"), [
@@ -183,3 +195,27 @@ def test_cli_bad_lift_shares_exit_2(cli: Cli, tmp_path: Path) -> None:
                "lift_gravcomp=0.5", timeout=60)
     assert proc.returncode == 2
     assert proc.stderr.strip().startswith("error: lift_self_support + lift_gravcomp = 1.3")
+
+
+def test_cli_cradle_needs_buoyant_water(tiny_run: Any, cli: Cli, tmp_path: Path) -> None:
+    run_dir = copy_run(tiny_run, tmp_path)
+    proc = cli("transport", f"run_dir={quoted(run_dir)}", "task=cradle", "episodes=1",
+               "bodies=[standard]", timeout=120)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "needs buoyant water" in lines[0] and "water=buoyant" in lines[0]
+    assert not (run_dir / "eval" / "transport.csv").exists()
+    proc = cli("transport", f"run_dir={quoted(run_dir)}", "water=sea", timeout=60)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: water='sea'")
+
+
+def test_cli_cradle_records_the_arm_load(tiny_run: Any, cli: Cli, tmp_path: Path) -> None:
+    run_dir = copy_run(tiny_run, tmp_path)
+    proc = cli("transport", f"run_dir={quoted(run_dir)}", "task=cradle", "water=buoyant",
+               "episodes=1", "bodies=[standard]", "frames=false", timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    frame = pd.read_csv(run_dir / "eval" / "transport.csv")
+    assert frame["task"].tolist() == ["cradle"]
+    # negative down to −reserve: a person pushed under carries more than their weight
+    assert -WaterParams().reserve <= frame["arm_share"].iloc[0] <= 1.0
+    assert 0.0 <= frame["torque_share"].iloc[0] <= 1.0 + 1e-6

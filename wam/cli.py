@@ -67,6 +67,7 @@ class TransportConf:
     lift_gravcomp: float = 0.0
     lift_squeeze: float = 0.25
     hold_keeping: bool = True
+    water: str | None = None
     frames: bool = True
     video: bool = False
 

@@ -1,11 +1,15 @@
-"""``python -m wam.transport run_dir=... task=drag|lift``: does a trained hold carry the person?
+"""``python -m wam.transport run_dir=... task=drag|lift|cradle``: does a trained hold carry
+the person?
 
 For each body, the trained policy holds a bobbing (waves) humanoid deterministically for its
 ``max_steps`` steps, exactly as in ``wam.evaluate``; the final Γ_U and Γ-success (Γ > Γ_ref)
 are recorded. Then the anchor weld is released and the robot transports the person
 (``wam.sim.transport_moves``): ``drag`` slides the robot 1 m backwards through the water, ``lift``
 raises its torso 0.15 m with the person seated under normal gravity, carrying the share
-``lift_self_support`` of its weight on its own legs (0 = a limp person of full weight). The
+``lift_self_support`` of its weight on its own legs (0 = a limp person of full weight),
+``cradle`` raises it 0.15 m with a person floating on their back in buoyant water
+(``water=buoyant`` or a run trained with it) and records the share of the weight the arms
+carry and how close the arm actuators are to their effort limits. The
 environment is an ordinary ``HoldingEnv`` built with a ``TransportScene`` of the same body,
 motion, controller and placement, so the hold is the one the policy was trained on.
 
@@ -89,6 +93,8 @@ def main(tcfg: DictConfig) -> None:
                               video=bool(tcfg.get("video", False)))
     except PolicyFileError as err:
         _fail(f"cannot load the policy: {err}")
+    except ValueError as err:
+        _fail(str(err))
     for line in summarize(frame):
         print(line)
     load = (f" (self-support {settings.lift_self_support:g}, gravcomp "

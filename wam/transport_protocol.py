@@ -33,6 +33,8 @@ from wam.sim.motion import MotionParams
 from wam.sim.transport_moves import (
     TransportResult,
     TransportTrace,
+    arm_load,
+    cradle_result,
     drag_result,
     lift,
     lift_result,
@@ -46,6 +48,7 @@ from wam.sim.transport_scene import (
     TransportScene,
     check_lift_shares,
 )
+from wam.sim.water import WATER_MODES
 
 if TYPE_CHECKING:  # torch and the env: imported when a transport runs, not for the columns
     from omegaconf import DictConfig
@@ -54,14 +57,19 @@ if TYPE_CHECKING:  # torch and the env: imported when a transport runs, not for 
     from wam.envs.holding import HoldingEnv
 
 CSV_COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
-               "humanoid_displacement", "ratio", "held", "self_support")
+               "humanoid_displacement", "ratio", "held", "self_support", "arm_share",
+               "torque_share")
 """Columns of a run's ``eval/transport.csv`` (written here, read by the report);
 ``self_support`` is the lift's ``lift_self_support`` (empty for drag), so rows of a lift say
-what load the arms carried."""
-LEGACY_COLUMNS = CSV_COLUMNS[:-1]
-"""The columns of a ``transport.csv`` written before ``self_support`` was recorded."""
+what load the arms carried; ``arm_share`` and ``torque_share`` (cradle only, at the end of the
+lift; ``wam.sim.transport_moves.arm_load``) are the share of the weight the water no longer
+carries and the most loaded arm actuator's share of its effort limit."""
+LEGACY_COLUMNS = (CSV_COLUMNS[:-3], CSV_COLUMNS[:-2])
+"""The columns of ``transport.csv`` files written before ``self_support``, and before the
+cradle's columns, were recorded."""
 TRANSPORT_SEED = 5_000_000
-FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
+FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5),
+               "cradle": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
 """Seconds after the release at which frames are rendered (the lift starts 0.5 s after it)."""
 FRAME_SIZE = (360, 480)
 
@@ -80,6 +88,8 @@ class TransportSettings:
             keep after release, in [0, 1].
         hold_keeping: at release the arms hold where they are (targets = measured angles)
             instead of keeping the policy's last targets, which usually lie inside the body.
+        water: the water model of the hold and the transport (``wam.sim.water``); ``None``:
+            the run's own (``env.water``). ``cradle`` needs ``buoyant``.
 
     Raises:
         ValueError: one line naming the bad key, its value and what is allowed.
@@ -91,10 +101,14 @@ class TransportSettings:
     lift_gravcomp: float = 0.0
     lift_squeeze: float = LIFT_SQUEEZE
     hold_keeping: bool = True
+    water: str | None = None
 
     def __post_init__(self) -> None:
         if self.task not in TASKS:
             raise ValueError(f"task={self.task!r} is not known; allowed: {', '.join(TASKS)}")
+        if self.water is not None and self.water not in WATER_MODES:
+            raise ValueError(f"water={self.water!r} is not known; allowed: "
+                             f"{', '.join(WATER_MODES)} (or null: the run's own)")
         if isinstance(self.episodes, bool) or not (isinstance(self.episodes, int)
                                                    and self.episodes >= 1):
             raise ValueError(f"episodes={self.episodes!r} must be an integer >= 1")
@@ -115,7 +129,8 @@ class TransportSettings:
         return cls(task=str(tcfg.task), episodes=tcfg.episodes,
                    lift_self_support=float(tcfg.lift_self_support),
                    lift_gravcomp=float(tcfg.lift_gravcomp),
-                   lift_squeeze=float(tcfg.lift_squeeze), hold_keeping=bool(tcfg.hold_keeping))
+                   lift_squeeze=float(tcfg.lift_squeeze), hold_keeping=bool(tcfg.hold_keeping),
+                   water=None if tcfg.get("water") is None else str(tcfg.water))
 
     @property
     def stem(self) -> str:
@@ -187,7 +202,7 @@ def carry(scene: TransportScene, settings: TransportSettings,
         return trace, drag_result(trace)
     release(scene, freeze_arms=settings.hold_keeping, squeeze=settings.lift_squeeze)
     trace = lift(scene, callback=callback)
-    return trace, lift_result(trace)
+    return trace, (cradle_result(trace) if settings.task == "cradle" else lift_result(trace))
 
 
 def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: TransportSettings, *,
@@ -217,7 +232,8 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
 
     task = settings.task
     # the paper's test domain, whatever the policy was trained on (as wam.evaluate)
-    kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"), domain=Domain())
+    kwargs = env_kwargs(cfg, body=body, motion=MotionParams(name="waves"), domain=Domain(),
+                        water=settings.water or str(cfg.env.water))
     env = HoldingEnv(**kwargs, scene_factory=TransportScene.factory(
         task, settings.lift_gravcomp, settings.lift_self_support))
     scene = env.scene
@@ -263,9 +279,10 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
             grabber.close()
         if first_trace is None:
             first_trace = trace
+        arm_share, torque_share = arm_load(scene) if task == "cradle" else (np.nan, np.nan)
         row.update(robot_displacement=result.robot_displacement,
                    humanoid_displacement=result.humanoid_displacement, ratio=result.ratio,
-                   held=int(result.held))
+                   held=int(result.held), arm_share=arm_share, torque_share=torque_share)
         rows.append(row)
     env.close()
     return rows, first_trace, frames
@@ -364,7 +381,7 @@ def write_csv(path: Path, frame: pd.DataFrame) -> None:
     with it empty; such lift rows, whose load is unknown, are replaced by any new lift rows."""
     if path.exists():
         old = pd.read_csv(path)
-        if list(old.columns) in (list(CSV_COLUMNS), list(LEGACY_COLUMNS)):
+        if list(old.columns) in (list(CSV_COLUMNS), *(list(c) for c in LEGACY_COLUMNS)):
             old = old.reindex(columns=list(CSV_COLUMNS))
             new = set(_load_keys(frame))
             lift = any(task == "lift" for task, _ in new)
@@ -393,6 +410,10 @@ def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
     from wam.evaluate import load_run
 
     cfg, model = load_run(run_dir)
+    water = settings.water or str(cfg.env.water)
+    if settings.task == "cradle" and water != "buoyant":
+        raise ValueError(f"task=cradle lifts the person out of the water and needs buoyant "
+                         f"water; this run's is env.water={water} (add water=buoyant)")
     out = run_dir / "eval"
     out.mkdir(exist_ok=True)
     task = settings.task

@@ -10,10 +10,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wam.envs.scripted import scripted_policy
 from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS, make_params
 from wam.sim.motion import Drift, MotionParams
 from wam.sim.scene import SCENARIOS, Scene
+from wam.sim.transport_moves import arm_load, cradle_result, lift, release
+from wam.sim.transport_scene import TransportScene
 from wam.sim.water import GRAVITY, WATER_MODES, WaterParams, check_water, waterplane_area
 
 
@@ -135,3 +138,47 @@ def test_the_attitude_returns_to_the_scenario_pose() -> None:
     err = np.empty(3)
     mujoco.mju_subQuat(err, q, scene.anchor_motion.quat)
     assert np.linalg.norm(err) < 0.05
+
+
+def cradled_scene(task: str = "cradle", body: str = "standard") -> TransportScene:
+    """A transport scene in buoyant still water after the scripted cradle hold (10 steps)."""
+    scene = TransportScene(make_params(body), "horizontal", MotionParams(name="still"),
+                           water="buoyant", task=task)
+    scene.reset(POSES["spawn"], np.zeros(2), 0.0)
+    script = scripted_policy("horizontal", 0.5, POSES["spawn"])
+    for _ in range(10):
+        scene.move_arms(scene.arm_qpos() + 0.5 * script(scene.arm_qpos()))
+    return scene
+
+
+def test_a_cradle_lift_raises_the_person_out_of_the_water() -> None:
+    scene = cradled_scene()
+    assert scene.weld is None
+    before = arm_load(scene)
+    release(scene, freeze_arms=True)
+    assert not scene.tethered and scene.in_water
+    trace = lift(scene, height=0.15)
+    result = cradle_result(trace)
+    share, torque = arm_load(scene)
+    assert result.robot_displacement == pytest.approx(0.15, abs=0.01)
+    assert result.humanoid_displacement > 0.03       # the arms took it up with them
+    assert share > before[0] + 0.2                   # and carry more of the weight than before
+    assert 0.0 <= share <= 1.0 and 0.0 <= torque <= 1.0 + 1e-6
+
+
+def test_a_cradle_lift_needs_buoyant_water() -> None:
+    with pytest.raises(ValueError, match="needs env.water=buoyant"):
+        TransportScene(PRESETS["standard"], "horizontal", water="anchor", task="cradle")
+
+
+def test_a_lift_onto_the_seat_takes_the_person_out_of_buoyant_water() -> None:
+    scene = TransportScene(PRESETS["standard"], "upright", MotionParams(name="still"),
+                           water="buoyant", task="lift")
+    scene.reset(POSES["spawn"], np.zeros(2), 0.0)
+    release(scene)
+    assert not scene.in_water
+    scene.controller.hold(0.2)
+    assert not np.any(scene.data.xfrc_applied[scene.humanoid_body])
+    scene.reset(POSES["spawn"], np.zeros(2), 0.0)     # a new episode is in the water again
+    assert scene.in_water and scene.tethered
+    assert scene.model.body_gravcomp[scene.humanoid_body] == 0.0

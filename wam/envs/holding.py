@@ -101,8 +101,8 @@ class HoldingEnv(gym.Env):
         render_mode: ``rgb_array`` or ``human``.
         render_size: ``(height, width)`` of ``rgb_array`` images.
         scene_factory: builds the scene from ``(body, scenario, motion, controller,
-            placement, water=water)``, at construction and again whenever an episode draws another body;
-            default ``Scene``. A transport hold passes
+            placement, water=water)``, at construction and again whenever an episode draws
+            another body; default ``Scene``. A transport hold passes
             ``wam.sim.transport_scene.TransportScene.factory(task, ...)``.
     """
 

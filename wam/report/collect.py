@@ -53,7 +53,7 @@ SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
 TRANSPORT_COLUMNS = list(TRANSPORT_CSV_COLUMNS)
 """Columns of ``eval/transport.csv`` (``wam.transport_protocol.CSV_COLUMNS``) as a list."""
-TRANSPORT_OPTIONAL = ("self_support",)
+TRANSPORT_OPTIONAL = ("self_support", "arm_share", "torque_share")
 """Transport columns absent from older files; read as NaN (for a lift: load not recorded)."""
 TRANSPORT_FRAMES = re.compile(r"^transport_(?P<task>[^_/]+)_frames\.png$")
 """Frames written by ``wam.transport``; ``<task>`` is ``drag`` or ``lift`` (the lift at the

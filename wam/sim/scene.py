@@ -1,9 +1,11 @@
-"""Scene assembly: Baxter + a parametric humanoid softly welded to a moving anchor.
+"""Scene assembly: Baxter + a parametric humanoid held by the water at a moving anchor.
 
-The humanoid is a free, gravity-compensated (floating) body held by a soft weld to a mocap
-anchor, so the arms can push it a little while it bobs with the waves. ``Scene`` owns the MuJoCo
-model and data and exposes what the environment needs: reset the placement, run the joint
-controller, read the skeleton curves. It knows nothing of reinforcement learning.
+The humanoid is a free body. With ``water="anchor"`` it is gravity-compensated and held by a soft
+weld to a mocap anchor that bobs with the waves, so the arms can push it a little; with
+``water="buoyant"`` it has its weight and floats at the anchor (the wave's surface) by buoyancy,
+drag and a weak tether (``wam.sim.water``), so arms under it can carry and lift it. ``Scene``
+owns the MuJoCo model and data and exposes what the environment needs: reset the placement, run
+the joint controller, read the skeleton curves. It knows nothing of reinforcement learning.
 """
 
 from __future__ import annotations
@@ -167,6 +169,9 @@ class Scene:
         self.tethered = True
         """Buoyant: whether the weak tether holds the person in the placement region (a
         transport lets go of it, as the anchor mode switches its weld off)."""
+        self.in_water = True
+        """Buoyant: whether the water acts on the person at all (a person lifted onto a seat
+        is out of it)."""
 
     def _compile(self, humanoid: HumanoidParams,
                  weld_solref: tuple[float, float]) -> mujoco.MjModel:
@@ -205,6 +210,7 @@ class Scene:
         changes this episode's motion, height, yaw and tilt (``None``: the scene's own)."""
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
+        self.tethered = self.in_water = True
         p = self.placement
         c = condition or EpisodeCondition()
         base = np.array([p.x + offset_xy[0], p.y + offset_xy[1], p.z + c.dz])
@@ -236,7 +242,9 @@ class Scene:
         d, motion = self.data, self.anchor_motion
         rest = motion.position(d.time)
         d.mocap_pos[self.anchor_mocap] = rest
-        if self.buoyancy is not None:
+        if self.buoyancy is not None and not self.in_water:
+            d.xfrc_applied[self.humanoid_body] = 0.0
+        elif self.buoyancy is not None:
             pos = d.xpos[self.humanoid_body]
             if not self.tethered:
                 rest = np.array([pos[0], pos[1], rest[2]])

@@ -65,7 +65,8 @@ class TransportResult:
 
 
 def release(scene: TransportScene, freeze_arms: bool = False, squeeze: float = 0.0) -> None:
-    """Switch the anchor weld off: the humanoid becomes a free dynamic body.
+    """Switch the anchor weld off (buoyant water: the tether): the humanoid becomes a free
+    dynamic body.
 
     ``drag``: it keeps its gravity compensation (a floating person is neutrally buoyant).
     ``lift``: it is at rest and out of the water (velocity zeroed, no drag), a static seat is
@@ -80,7 +81,9 @@ def release(scene: TransportScene, freeze_arms: bool = False, squeeze: float = 0
     if not 0.0 <= squeeze <= 1.0:
         raise ValueError(f"squeeze={squeeze!r} out of range; allowed [0, 1]")
     m, d = scene.model, scene.data
-    d.eq_active[scene.weld] = 0
+    if scene.weld is not None:
+        d.eq_active[scene.weld] = 0
+    scene.tethered = False
     if freeze_arms:
         q = d.qpos[scene.qpos_idx]
         d.ctrl[scene.act_idx] = q + squeeze * (d.ctrl[scene.act_idx] - q)
@@ -91,6 +94,7 @@ def release(scene: TransportScene, freeze_arms: bool = False, squeeze: float = 0
         top = float(bottom[2]) + SEAT_PRESS
         d.mocap_pos[scene.seat_mocap] = [bottom[0], bottom[1], top - SEAT_HALF[2]]
         m.body_gravcomp[scene.humanoid_body] = scene.lift_self_support + scene.lift_gravcomp
+        scene.in_water = False
     mujoco.mj_forward(m, d)
 
 
@@ -154,6 +158,33 @@ def lift(scene: TransportScene, height: float = 0.15, duration: float = 2.0, hol
                   delay=settle_time)
 
 
+def arm_load(scene: TransportScene) -> tuple[float, float]:
+    """What the arms bear now in buoyant water: the share of the person's weight the water does
+    not carry (``1 − buoyancy / weight``; the arms carry it, or the person is accelerating;
+    down to ``−reserve`` for a person pushed under), and
+    the largest arm actuator force as a share of its effort limit (1: a joint is saturated,
+    Baxter's torque limits stop the lift there)."""
+    assert scene.buoyancy is not None and scene.anchor_motion is not None
+    b = scene.buoyancy
+    rise = float(scene.humanoid_pose()[0][2] - scene.anchor_motion.position(scene.data.time)[2])
+    share = 1.0 - b.buoyancy(rise) / (b.mass * 9.81)
+    act = scene.act_idx
+    limit = scene.model.actuator_forcerange[act, 1]
+    torque = float(np.max(np.abs(scene.data.actuator_force[act]) / limit))
+    return share, torque
+
+
+def cradle_result(trace: TransportTrace, min_rise: float = 0.10,
+                  tolerance: float = 0.2) -> TransportResult:
+    """Score a cradle lift out of the water: held when the torso rose ``min_rise`` m and the
+    humanoid is still between the arms (``between_arms`` over the lift)."""
+    robot = float(trace.base[-1, 2] - trace.base[0, 2])
+    human = float(trace.torso_z[-1] - trace.torso_z[0])
+    ratio = human / robot if abs(robot) > 1e-6 else float("nan")
+    return TransportResult(robot, human, ratio, bool(human >= min_rise
+                                                      and between_arms(trace, tolerance)))
+
+
 def between_arms(trace: TransportTrace, tolerance: float = 0.2) -> bool:
     """True when the humanoid is still between the arms at the end: relative to the robot base
     its origin (shoulder centre, where the arms hold it) is at most ``tolerance`` m further out
@@ -189,4 +220,5 @@ def lift_result(trace: TransportTrace, min_rise: float = 0.10,
 
 
 __all__ = ["TransportTrace", "TransportResult", "release", "retreat", "lift", "settle",
-           "between_arms", "drag_result", "lift_result", "min_jerk", "SAMPLE_EVERY"]
+           "between_arms", "drag_result", "lift_result", "cradle_result", "arm_load",
+           "min_jerk", "SAMPLE_EVERY"]

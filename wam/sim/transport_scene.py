@@ -11,7 +11,14 @@ free dynamic body, and
 - ``retreat`` (task ``drag``) slides the robot backwards while the arms keep their joint
   targets: a held person is dragged through the water, a merely touched one stays behind;
 - ``lift`` (task ``lift``) puts the person, at rest, on a static seat under its thighs,
-  gives it its weight and raises the robot's torso: a held person comes off the seat.
+  gives it its weight and raises the robot's torso: a held person comes off the seat;
+- ``lift`` (task ``cradle``, buoyant water only) raises the robot's torso with a person
+  floating on their back in the arms: the water's share of the weight falls as the person
+  rises, the arms carry the rest (the paper's cradle lift).
+
+In buoyant water (``env.water=buoyant``, ``wam.sim.water``) the release lets go of the tether
+instead of a weld: the person floats free, with buoyancy and the water's own drag (no
+``DRAG_DAMPING``); a lift onto the seat takes the person out of the water.
 
 Physical model choices (all constants below):
 
@@ -64,7 +71,9 @@ from wam.sim.humanoid import HumanoidParams
 from wam.sim.motion import MotionParams
 from wam.sim.scene import EpisodeCondition, Placement, Scene
 
-TASKS = ("drag", "lift")
+TASKS = ("drag", "lift", "cradle")
+"""``drag``: slide the robot back through the water; ``lift``: raise a seated person;
+``cradle``: raise a person floating on their back out of buoyant water (``env.water=buoyant``)."""
 
 DRAG_DAMPING = 30.0
 """Translational water drag on the released humanoid, N·s/m (linear)."""
@@ -148,6 +157,7 @@ class TransportScene(Scene):
         controller: ControllerParams | None = None,
         placement: Placement | None = None,
         weld_solref: tuple[float, float] = (0.08, 1.0),
+        water: str = "anchor",
         task: str = "drag",
         lift_gravcomp: float = 0.0,
         lift_self_support: float = LIFT_SELF_SUPPORT,
@@ -155,15 +165,18 @@ class TransportScene(Scene):
         if task not in TASKS:
             raise ValueError(f"task={task!r} is not known; allowed: {', '.join(TASKS)}")
         check_lift_shares(lift_gravcomp, lift_self_support)
+        if task == "cradle" and water != "buoyant":
+            raise ValueError("task='cradle' lifts the person out of the water; it needs "
+                             "env.water=buoyant (the run's water is anchor)")
         self.task, self.lift_gravcomp = task, float(lift_gravcomp)
         self.lift_self_support = float(lift_self_support)
-        super().__init__(humanoid, scenario, motion, controller, placement, weld_solref)
+        super().__init__(humanoid, scenario, motion, controller, placement, weld_solref, water)
         m = self.model
         self.slide_x = m.jnt_qposadr[m.joint("base_slide_x").id]
         self.slide_z = m.jnt_qposadr[m.joint("base_slide_z").id]
         self.drive_act = m.actuator("base_drive").id
         self.lift_act = m.actuator("base_lift").id
-        self.weld = m.equality("anchor_weld").id
+        self.weld = m.equality("anchor_weld").id if water == "anchor" else None
         self.base_body = m.body(TORSO_BODY).id
         self.seat_mocap = m.body_mocapid[m.body("seat").id]
         self.seat_geoms = np.array([m.geom("seat").id, m.geom("floor").id])
@@ -205,9 +218,10 @@ class TransportScene(Scene):
         spec = self.build_spec(humanoid, weld_solref)
         self._add_transport(spec)
         model = spec.compile()
-        free = model.jnt_dofadr[model.joint("humanoid_free").id]
-        model.dof_damping[free:free + 3] = DRAG_DAMPING
-        model.dof_damping[free + 3:free + 6] = DRAG_ROT_DAMPING
+        if self.water == "anchor":  # the buoyant model has its own drag (wam.sim.water)
+            free = model.jnt_dofadr[model.joint("humanoid_free").id]
+            model.dof_damping[free:free + 3] = DRAG_DAMPING
+            model.dof_damping[free + 3:free + 6] = DRAG_ROT_DAMPING
         return model
 
     @staticmethod
@@ -241,7 +255,7 @@ class TransportScene(Scene):
               condition: EpisodeCondition | None = None) -> None:
         """As ``Scene.reset``, and undo a previous transport (weightless humanoid in water,
         seat away)."""
-        self.model.body_gravcomp[self.humanoid_body] = 1.0
+        self.model.body_gravcomp[self.humanoid_body] = 1.0 if self.water == "anchor" else 0.0
         self.model.dof_damping[self.h_qvel:self.h_qvel + 6] = self.water_damping
         super().reset(arm_qpos, offset_xy, phase, condition)
 

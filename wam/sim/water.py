@@ -1,4 +1,4 @@
-"""How the person is held in the water: a soft weld to the wave (``anchor``) or buoyancy (``buoyant``).
+"""How the water holds the person: a soft weld to the wave (``anchor``) or buoyancy (``buoyant``).
 
 ``anchor`` (the paper reproduction's model): the person is gravity-compensated and welded softly
 (MuJoCo weld, time constant 0.08 s) to a mocap anchor that follows the waves, so the water can
