@@ -11,7 +11,7 @@ import importlib
 
 from wam import calibrate, config
 from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
-from wam.envs import ENV_IDS, holding, representation
+from wam.envs import ENV_IDS, policy_io, representation
 from wam.envs.reward import RewardParams
 from wam.report import figures, tables
 from wam.sim.humanoid import PRESETS
@@ -24,13 +24,12 @@ collect_module = importlib.import_module("wam.report.collect")
 
 
 def test_every_per_scenario_table_covers_the_scenarios() -> None:
-    for table in (DEFAULT_PLACEMENTS, holding.SHAPES, representation.BUILDERS, ENV_IDS,
+    for table in (DEFAULT_PLACEMENTS, policy_io.SHAPES, representation.BUILDERS, ENV_IDS,
                   calibrate.LINKING_SYMBOL):
         assert set(table) == set(SCENARIOS), table
 
 
 def test_every_per_obs_mode_table_covers_the_modes() -> None:
-    assert holding.OBS_MODES is representation.OBS_MODES
     assert tables.OBS_ORDER == tuple(representation.OBS_MODES)
     for table in (tables.OBS_LABELS, figures.OBS_COLORS):
         assert set(table) == set(representation.OBS_MODES), table

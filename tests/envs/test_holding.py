@@ -237,12 +237,12 @@ def test_episode_graph_is_the_first_observations_graph(scenario: str) -> None:
     graphs = []
     for seed in (3, 4):
         obs, _ = env.reset(seed=seed)
-        graph = env._graph
+        graph = env.policy_io.graph
         assert graph is not None
         graphs.append({tuple(e) for e in graph.tolist()})
         for action in actions:
             env.step(action)
-            assert env._graph is graph
+            assert env.policy_io.graph is graph
     assert graphs[0] != graphs[1]
     clean = HoldingEnv(scenario=scenario, obs="wl", laplacian_graph="episode")
     obs, _ = clean.reset(seed=3)
@@ -253,8 +253,8 @@ def test_episode_graph_is_the_first_observations_graph(scenario: str) -> None:
         obs, *_ = clean.step(action)
     rep = true_representation(clean)
     np.testing.assert_array_equal(obs["laplacian"],
-                                  rep.laplacian(clean._graph).astype(np.float32))
-    assert {tuple(e) for e in clean._graph.tolist()} == first
+                                  rep.laplacian(clean.policy_io.graph).astype(np.float32))
+    assert {tuple(e) for e in clean.policy_io.graph.tolist()} == first
     assert not np.array_equal(obs["laplacian"], rep.laplacian().astype(np.float32))
 
 

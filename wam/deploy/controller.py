@@ -9,9 +9,10 @@ shifted up by ``TORSO_HEIGHT`` before the curves are built, and the robot curves
 out of forward kinematics of ``BAXTER_XML``, which already puts them in that world frame. The
 returned joint targets are joint angles, which need no frame.
 
-The observation is built exactly as ``HoldingEnv`` builds it (same representation builder, same
-keys per observation mode, float32); perception noise of the training config is not added —
-a real sensor brings its own.
+The observation and the joint targets are made by the piece ``HoldingEnv`` makes them with,
+``wam.envs.policy_io.PolicyIO`` (same representation builder, same keys per observation mode,
+float32, the same episode-graph memory and action → target rule); perception noise of the
+training config is not added — a real sensor brings its own.
 """
 
 from __future__ import annotations
@@ -27,8 +28,7 @@ import numpy as np
 from wam.agents.manifest import resolve_policy
 from wam.config import load_run_config
 from wam.deploy.plausibility import check_skeleton
-from wam.envs import representation
-from wam.envs.holding import OBS_MODES, SHAPES, check_policy_settings
+from wam.envs.policy_io import PolicyIO
 from wam.sim.baxter import (
     ARM_JOINTS,
     BAXTER_XML,
@@ -219,9 +219,8 @@ class HoldingController:
 
     def __init__(self, model: RecurrentPPO | OnnxPolicy, scenario: str, obs_mode: str,
                  action_scale: float, laplacian_graph: str = "step") -> None:
-        check_policy_settings(scenario, obs_mode, action_scale, laplacian_graph)
-        shapes = SHAPES[scenario]
-        expected = {k: shapes["writhe" if k == "writhe" else "points"] for k in OBS_MODES[obs_mode]}
+        self.policy_io = PolicyIO(scenario, obs_mode, action_scale, laplacian_graph)
+        expected = self.policy_io.shapes
         space = getattr(model.observation_space, "spaces", {})
         actual = {k: tuple(s.shape) for k, s in space.items()}
         if actual != expected:
@@ -230,8 +229,6 @@ class HoldingController:
         self.model = model
         self.scenario, self.obs_mode, self.action_scale = scenario, obs_mode, float(action_scale)
         self.laplacian_graph = laplacian_graph
-        self._graph: np.ndarray | None = None
-        self.build = representation.BUILDERS[scenario]
         self.kinematics = BaxterKinematics()
         self.lower, self.upper = self.kinematics.lower, self.kinematics.upper
         self._state: Any = None
@@ -269,7 +266,7 @@ class HoldingController:
         """Start a new episode: the next step sees a cleared LSTM state."""
         self._state = None
         self._episode_start = True
-        self._graph = None
+        self.policy_io.reset()
 
     def robot_curves(self, joint_angles: Mapping[str, Any] | Sequence[float] | np.ndarray
                      ) -> dict[str, np.ndarray]:
@@ -281,7 +278,7 @@ class HoldingController:
         """The policy's observation for these inputs (validated), as ``HoldingEnv`` makes it at
         the current step of the episode (the state is left untouched)."""
         return self._observe(parse_joint_angles(joint_angles, self.lower, self.upper),
-                             parse_skeleton(skeleton), self._graph)[0]
+                             parse_skeleton(skeleton), self.policy_io.graph)[0]
 
     def _observe(self, q: np.ndarray, keypoints: dict[str, np.ndarray],
                  graph: np.ndarray | None) -> tuple[dict[str, np.ndarray], np.ndarray | None]:
@@ -290,10 +287,7 @@ class HoldingController:
         check_skeleton(keypoints, self.scenario)
         robot = self.kinematics.curves(q)
         human = curves_from_keypoints({k: v + BASE_OFFSET for k, v in keypoints.items()})
-        rep = self.build(robot, human)
-        if self.laplacian_graph == "episode" and graph is None:
-            graph = rep.graph()
-        obs = representation.observation(rep, self.obs_mode, graph)
+        obs, graph = self.policy_io.observation(self.policy_io.build(robot, human), graph)
         bad = [k for k, v in obs.items() if not np.isfinite(v).all()]
         if bad:
             raise ValueError(f"the observation ({bad[0]}) is not finite: the skeleton is "
@@ -305,7 +299,8 @@ class HoldingController:
         """Joint targets ``(14,)`` in ``ARM_JOINTS`` order; ``reset=True`` starts a new episode
         with this step. Invalid inputs raise ``ValueError`` and leave the state untouched."""
         q = parse_joint_angles(joint_angles, self.lower, self.upper)
-        obs, graph = self._observe(q, parse_skeleton(skeleton), None if reset else self._graph)
+        obs, graph = self._observe(q, parse_skeleton(skeleton),
+                                   None if reset else self.policy_io.graph)
         if reset:
             self.reset()
         action, state = self.model.predict(
@@ -314,8 +309,8 @@ class HoldingController:
         action = np.asarray(action, dtype=float).reshape(len(ARM_JOINTS))
         if not np.isfinite(action).all():
             raise RuntimeError(f"the policy returned a non-finite action {action.tolist()}")
-        self._state, self._episode_start, self._graph = state, False, graph
-        return np.clip(q + self.action_scale * np.clip(action, -1.0, 1.0), self.lower, self.upper)
+        self._state, self._episode_start, self.policy_io.graph = state, False, graph
+        return self.policy_io.targets(q, action, self.lower, self.upper)
 
     def step(self, joint_angles: Mapping[str, Any] | Sequence[float] | np.ndarray,
              skeleton: Mapping[str, Any], *, reset: bool = False) -> dict[str, float]:

@@ -28,18 +28,13 @@ from gymnasium import spaces
 from wam.envs import representation
 from wam.envs.domain import Domain, from_dict
 from wam.envs.domain import sample as domain_sample
+from wam.envs.policy_io import PolicyIO
 from wam.envs.reward import RewardParams, reward
 from wam.sim.baxter import POSES
 from wam.sim.controller import ControllerParams
 from wam.sim.humanoid import HumanoidParams, make_params
 from wam.sim.motion import Drift, MotionParams
 from wam.sim.scene import DEFAULT_PLACEMENTS, Placement, Scene
-
-OBS_MODES = representation.OBS_MODES
-SHAPES = {
-    "upright": {"writhe": (20, 14), "points": (38, 3)},
-    "horizontal": {"writhe": (15, 14), "points": (49, 3)},
-}
 
 
 def _as_body(body: str | HumanoidParams | dict[str, Any]) -> HumanoidParams:
@@ -58,21 +53,6 @@ def _as_motion(motion: str | MotionParams | dict[str, Any]) -> MotionParams:
     if isinstance(motion, str):
         return MotionParams(name=motion)
     return MotionParams(**motion)
-
-
-def check_policy_settings(scenario: str, obs: str, action_scale: float,
-                          laplacian_graph: str) -> None:
-    """Raise ``ValueError`` naming the bad value and what is allowed, for the settings a policy
-    is trained with and must be deployed with (the env and ``wam.deploy`` check them alike)."""
-    if obs not in OBS_MODES:
-        raise ValueError(f"obs={obs!r} is not known; allowed: {', '.join(OBS_MODES)}")
-    if scenario not in SHAPES:
-        raise ValueError(f"scenario={scenario!r} is not known; allowed: {', '.join(SHAPES)}")
-    if not 0.0 < action_scale <= 1.0:
-        raise ValueError(f"action_scale={action_scale!r} out of range; allowed (0, 1] rad")
-    if laplacian_graph not in representation.GRAPHS:
-        raise ValueError(f"laplacian_graph={laplacian_graph!r} is not known; allowed: "
-                         f"{', '.join(representation.GRAPHS)}")
 
 
 class HoldingEnv(gym.Env):
@@ -124,7 +104,7 @@ class HoldingEnv(gym.Env):
         render_size: tuple[int, int] = (480, 640),
         scene_factory: Callable[..., Scene] = Scene,
     ) -> None:
-        check_policy_settings(scenario, obs, action_scale, laplacian_graph)
+        self.policy_io = PolicyIO(scenario, obs, action_scale, laplacian_graph)
         if not (noise_sigma >= 0.0 and np.isfinite(noise_sigma)):
             raise ValueError(f"noise_sigma={noise_sigma!r} must be a finite number >= 0 (metres)")
         if max_steps < 1:
@@ -141,7 +121,6 @@ class HoldingEnv(gym.Env):
         self.noise_sigma, self.max_steps = float(noise_sigma), int(max_steps)
         self.action_scale = float(action_scale)
         self.laplacian_graph = laplacian_graph
-        self._graph: np.ndarray | None = None
         self.reward_params = reward_params or RewardParams()
         self.body = _as_body(body)
         self.domain = from_dict(domain) if isinstance(domain, dict) else (domain or Domain())
@@ -153,14 +132,11 @@ class HoldingEnv(gym.Env):
         self._drift: Drift | None = None
         self._record: dict[str, float] = {}
         self.start_qpos = POSES[start_pose].copy()
-        self.build = representation.BUILDERS[scenario]
-        shapes = SHAPES[scenario]
-        boxes = {
-            "writhe": spaces.Box(-0.5, 0.5, shapes["writhe"], np.float32),
-            "laplacian": spaces.Box(-np.inf, np.inf, shapes["points"], np.float32),
-            "positions": spaces.Box(-np.inf, np.inf, shapes["points"], np.float32),
-        }
-        self.observation_space = spaces.Dict({k: boxes[k] for k in OBS_MODES[obs]})
+        self.build = self.policy_io.build
+        self.observation_space = spaces.Dict({
+            key: spaces.Box(-0.5, 0.5, shape, np.float32) if key == "writhe"
+            else spaces.Box(-np.inf, np.inf, shape, np.float32)
+            for key, shape in self.policy_io.shapes.items()})
         self.action_space = spaces.Box(-1.0, 1.0, (14,), np.float32)
         self.render_mode, self.render_size = render_mode, render_size
         self._renderer: Any = None
@@ -187,9 +163,7 @@ class HoldingEnv(gym.Env):
             noisy = {k: v + self.np_random.normal(0.0, self.noise_sigma, v.shape)
                      for k, v in human.items()}
             rep = self.build(robot, noisy)
-        if self.laplacian_graph == "episode" and self._graph is None:
-            self._graph = rep.graph()
-        return representation.observation(rep, self.obs_mode, self._graph)
+        return self.policy_io.observe(rep)
 
     def _info(self, rep: representation.Representation,
               robot: dict[str, np.ndarray]) -> dict[str, Any]:
@@ -223,7 +197,7 @@ class HoldingEnv(gym.Env):
         self._drift = draw.drift
         self._record = dict(draw.record, offset_x=float(offset[0]), offset_y=float(offset[1]))
         self._t = 0
-        self._graph = None
+        self.policy_io.reset()
         rep, robot, human = self._measure()
         self._linking = rep.linking
         obs = self._observe(rep, robot, human)
@@ -237,10 +211,8 @@ class HoldingEnv(gym.Env):
         """Move the arms towards ``J + scale·a`` and score the resulting hold."""
         if self._last_obs is None:
             raise RuntimeError("call reset() before step()")
-        action = np.clip(np.asarray(action, dtype=float).reshape(14), -1.0, 1.0)
-        if not np.isfinite(action).all():
-            raise ValueError(f"action must be finite, got {action.tolist()}")
-        target = self.scene.arm_qpos() + self.action_scale * action
+        target = self.policy_io.targets(self.scene.arm_qpos(), action, self.scene.lower,
+                                        self.scene.upper)
         report = self.scene.move_arms(target)
         if report.stable and self._drift is not None and self._t == self._drift.step:
             report = self.scene.drift(self._drift)
