@@ -7,8 +7,8 @@ standard deviation (Softplus). The base layers use ReLU.
 
 Two classes implement this on top of sb3-contrib without forking it:
 
-* :class:`TopologyExtractor` -- the two-layer base (one first layer per observation key).
-* :class:`TopologyLstmPolicy` -- a :class:`RecurrentActorCriticPolicy` with a single LSTM shared by
+* ``TopologyExtractor`` -- the two-layer base (one first layer per observation key).
+* ``TopologyLstmPolicy`` -- a ``RecurrentActorCriticPolicy`` with a single LSTM shared by
   actor and critic, no MLP between LSTM and heads, and a *state-dependent* standard deviation
   (sb3-contrib only offers a state-independent ``log_std`` parameter). It also replaces the LSTM
   unrolling with a single ``nn.LSTM`` call whenever episode starts only occur at the first step of
@@ -48,13 +48,14 @@ class TopologyExtractor(BaseFeaturesExtractor):
 
     With ``normalize=True`` every observation entry is first standardised,
     ``(x - mean) / scale``, with per-entry buffers ``obs_mean_<key>``/``obs_scale_<key>`` (identity
-    until :meth:`set_normalisation` fills them; saved in the ``state_dict``, so a deployed or
+    until ``set_normalisation`` fills them; saved in the ``state_dict``, so a deployed or
     exported policy carries its own normalisation).
 
-    :param observation_space: ``spaces.Dict`` of ``Box`` spaces, at least one key.
-    :param branch_dim: width of each per-key first layer.
-    :param features_dim: width of the second (merging) layer, i.e. the LSTM input size.
-    :param normalize: standardise the inputs with the stored per-entry mean and scale.
+    Args:
+        observation_space: ``spaces.Dict`` of ``Box`` spaces, at least one key.
+        branch_dim: width of each per-key first layer.
+        features_dim: width of the second (merging) layer, i.e. the LSTM input size.
+        normalize: standardise the inputs with the stored per-entry mean and scale.
     """
 
     def __init__(
@@ -111,8 +112,11 @@ class TopologyExtractor(BaseFeaturesExtractor):
     def forward(self, observations: dict[str, th.Tensor]) -> th.Tensor:
         """Map a batch of observations to features.
 
-        :param observations: ``{key: (B, *shape)}`` float tensors (the keys of the space).
-        :return: ``(B, features_dim)`` features.
+        Args:
+            observations: ``{key: (B, *shape)}`` float tensors (the keys of the space).
+
+        Returns:
+            ``(B, features_dim)`` features.
         """
         branch_out = []
         for key in self.keys:
@@ -167,15 +171,17 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
       whole padded batch when episode starts occur only at the first step of each sequence.
     * ``_get_constructor_parameters`` -- so that ``policy.save``/``load`` rebuild the same network.
 
-    :param initial_std: std of the action distribution at initialisation, for any input. An
-        initial std near ``e^-1`` worked well with actions clipped to ``[-1, 1]``.
-    :param std_floor: constant added to the Softplus output so that the std never collapses to 0.
-    :param net_arch: hidden layers between the LSTM and the heads; empty (the paper's network) by
-        default.
-    :param lstm_hidden_size: LSTM width ``h``.
-    :param memory: ``False`` runs the LSTM cell from a zero state at every step: the
-        feed-forward baseline on the current observation (``algo.memory=none``).
-    All other parameters are those of :class:`RecurrentActorCriticPolicy`; ``use_sde`` must be
+    Args:
+        initial_std: std of the action distribution at initialisation, for any input. An
+            initial std near ``e^-1`` worked well with actions clipped to ``[-1, 1]``.
+        std_floor: constant added to the Softplus output so that the std never collapses to 0.
+        net_arch: hidden layers between the LSTM and the heads; empty (the paper's network) by
+            default.
+        lstm_hidden_size: LSTM width ``h``.
+        memory: ``False`` runs the LSTM cell from a zero state at every step: the
+            feed-forward baseline on the current observation (``algo.memory=none``).
+
+    All other parameters are those of ``RecurrentActorCriticPolicy``; ``use_sde`` must be
     False and ``log_std_init`` is ignored (kept for SB3's save/load plumbing).
     """
 
@@ -292,16 +298,22 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
     def action_mean_std(self, latent_pi: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
         """Action mean and std from the actor latent.
 
-        :param latent_pi: ``(B, latent_dim_pi)`` output of ``mlp_extractor.forward_actor``.
-        :return: mean ``(B, A)`` in ``[-1, 1]`` and std ``(B, A)`` ``> std_floor``.
+        Args:
+            latent_pi: ``(B, latent_dim_pi)`` output of ``mlp_extractor.forward_actor``.
+
+        Returns:
+            Mean ``(B, A)`` in ``[-1, 1]`` and std ``(B, A)`` ``> std_floor``.
         """
         return self.action_net(latent_pi), self.std_net(latent_pi) + self.std_floor
 
     def _get_action_dist_from_latent(self, latent_pi: th.Tensor) -> Distribution:
         """Diagonal Gaussian with per-sample mean and std (replaces the ``log_std`` parameter).
 
-        :param latent_pi: ``(B, latent_dim_pi)`` actor latent.
-        :return: ``self.action_dist`` holding ``Normal(mean, std)`` with ``(B, A)`` parameters;
+        Args:
+            latent_pi: ``(B, latent_dim_pi)`` actor latent.
+
+        Returns:
+            ``self.action_dist`` holding ``Normal(mean, std)`` with ``(B, A)`` parameters;
             its ``log_prob`` sums over the action dims and gives ``(B,)``.
         """
         mean, std = self.action_mean_std(latent_pi)
@@ -326,11 +338,14 @@ class TopologyLstmPolicy(RecurrentActorCriticPolicy):
         initial state of those sequences and running one ``nn.LSTM`` call over the whole batch is
         exactly the same computation; other patterns fall back to the stock loop.
 
-        :param features: ``(n_seq * max_len, features_dim)``, sequence-major (as in sb3-contrib).
-        :param lstm_states: hidden and cell states, each ``(n_layers, n_seq, h)``.
-        :param episode_starts: ``(n_seq * max_len,)``, 1.0 where a new episode starts.
-        :param lstm: the ``nn.LSTM`` to run.
-        :return: output ``(n_seq * max_len, h)`` and final states, each ``(n_layers, n_seq, h)``.
+        Args:
+            features: ``(n_seq * max_len, features_dim)``, sequence-major (as in sb3-contrib).
+            lstm_states: hidden and cell states, each ``(n_layers, n_seq, h)``.
+            episode_starts: ``(n_seq * max_len,)``, 1.0 where a new episode starts.
+            lstm: the ``nn.LSTM`` to run.
+
+        Returns:
+            Output ``(n_seq * max_len, h)`` and final states, each ``(n_layers, n_seq, h)``.
         """
         n_seq = lstm_states[0].shape[1]
         starts = episode_starts.reshape((n_seq, -1))

@@ -1,8 +1,8 @@
 """One function per report figure; each returns a matplotlib Figure and writes nothing.
 
-Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot, so no GUI backend
+Figures are built on ``matplotlib.figure.Figure`` directly (no pyplot, so no GUI backend
 and no global figure state) and sized for an IEEE column (3.5 in wide; Fig. 7 spans both
-columns like the paper's hold figure). Statistics come from :mod:`wam.report.tables`, so the
+columns like the paper's hold figure). Statistics come from ``wam.report.tables``, so the
 plotted numbers are the ones written to results.json.
 """
 
