@@ -75,7 +75,7 @@ def report(session: nox.Session) -> None:
 @nox.session
 def reproduce(session: nox.Session) -> None:
     """The whole chain from scratch: training sweep, evaluations, report, with stage timings.
-    ``nox -s reproduce -- preset=smoke`` runs it on a tiny budget in a scratch folder."""
+    ``nox -s reproduce -- --preset smoke`` runs it on a tiny budget in a scratch folder."""
     _install(session)
     session.run("python", "-m", "wam.reproduce", *session.posargs, env=ENV)
 
@@ -86,4 +86,4 @@ def check_tables(session: nox.Session) -> None:
     then run the smoke chain end to end."""
     _install(session)
     session.run("python", "-m", "wam.reproduce", "--check", env=ENV)
-    session.run("python", "-m", "wam.reproduce", "preset=smoke", env=ENV)
+    session.run("python", "-m", "wam.reproduce", "--preset", "smoke", env=ENV)

@@ -10,13 +10,13 @@ one row per scenario, the linking in the captions).
 
 from __future__ import annotations
 
-import argparse
 import io
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from wam.commands import ArgumentParser
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import scripted_policy
 from wam.files import atomic_write_bytes, atomic_write_json
@@ -90,11 +90,15 @@ def holds_figure() -> bytes:
     return buf.getvalue()
 
 
-def main() -> None:
-    """CLI: write calibration.json and calibration_holds.png into ``--out``."""
-    parser = argparse.ArgumentParser(prog="python -m wam.calibrate", description=__doc__)
+def main(argv: list[str] | None = None) -> None:
+    """CLI: write calibration.json and calibration_holds.png into ``--out``.
+
+    Args:
+        argv: the arguments (default ``sys.argv[1:]``).
+    """
+    parser = ArgumentParser(prog="python -m wam.calibrate", description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("reports"))
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     results = {scenario: calibrate(scenario=scenario) for scenario in SCENARIOS}
     atomic_write_json(args.out / "calibration.json", {"results": results["upright"],

@@ -18,7 +18,6 @@ when they differ from the committed ``reports/results.json`` beyond the stated t
 
 from __future__ import annotations
 
-import argparse
 import json
 import shutil
 import subprocess
@@ -27,6 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from wam.commands import ArgumentParser
 from wam.files import atomic_write_json
 from wam.provenance import git_commit, machine
 
@@ -233,14 +233,35 @@ def compare(committed: dict, fresh: dict, tolerance_pct: float) -> list[str]:
     return problems
 
 
+def legacy_preset(argv: list[str]) -> list[str]:
+    """``argv`` with Hydra's spelling ``preset=NAME`` as argparse's ``--preset=NAME``.
+
+    This is an argparse tool (``python -m wam`` lists the conventions); ``preset=smoke`` is what
+    ``nox -s reproduce -- preset=smoke`` was documented with, so it keeps working, with a note
+    on stderr naming the spelling to use.
+
+    Args:
+        argv: the command-line arguments.
+
+    Returns:
+        The arguments for ``argparse``.
+    """
+    out = []
+    for arg in argv:
+        if arg.startswith("preset="):
+            print(f"note: {arg} is spelled --{arg} (argparse); accepted", file=sys.stderr)
+            arg = f"--{arg}"
+        out.append(arg)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
-    """CLI: ``--preset full|smoke`` (``preset=smoke`` also accepted) or ``--check``."""
-    argv = [f"--{a}" if a.startswith("preset=") else a for a in (argv or sys.argv[1:])]
-    parser = argparse.ArgumentParser(prog="python -m wam.reproduce", description=__doc__)
+    """CLI: ``--preset full|smoke`` or ``--check`` (``--runs DIR``: another runs root)."""
+    parser = ArgumentParser(prog="python -m wam.reproduce", description=__doc__)
     parser.add_argument("--preset", choices=("full", "smoke"), default="full")
     parser.add_argument("--runs", type=Path, default=None, help="runs root (default: runs/)")
     parser.add_argument("--check", action="store_true", help="reproduce the committed tables")
-    args = parser.parse_args(argv)
+    args = parser.parse_args(legacy_preset(sys.argv[1:] if argv is None else argv))
     if args.check:
         return check()
     if args.preset == "smoke":

@@ -9,14 +9,14 @@ motion, controller and placement, so the hold is the one the policy was trained 
 
 ``transport_run`` writes ``<run_dir>/eval/transport.csv`` (columns ``CSV_COLUMNS``; rows of
 other tasks and of lifts at other self-supports are kept), the displacement plot
-``eval/<stem>.png`` and the first episode's frames ``eval/<stem>_frames.png`` (``output_stem``).
+``eval/<stem>.png`` and the first episode's frames ``eval/<stem>_frames.png`` (``output_stem``;
+drawn by ``wam.transport_pictures``).
 The command line is ``python -m wam.transport`` (``wam/transport.py``); the scene and its
 physics are ``wam.sim.transport_scene``.
 """
 
 from __future__ import annotations
 
-import io
 import math
 import sys
 from collections.abc import Callable
@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from wam.files import atomic_write_bytes, atomic_write_text
+from wam.files import atomic_write_text
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
 from wam.sim.transport_moves import (
@@ -46,6 +46,7 @@ from wam.sim.transport_scene import (
     TransportScene,
     check_lift_shares,
 )
+from wam.transport_pictures import FRAME_TIMES, FrameGrabber, plot_traces, stitch_frames
 
 if TYPE_CHECKING:  # torch and the env: imported when a transport runs, not for the columns
     from omegaconf import DictConfig
@@ -61,9 +62,6 @@ what load the arms carried."""
 LEGACY_COLUMNS = CSV_COLUMNS[:-1]
 """The columns of a ``transport.csv`` written before ``self_support`` was recorded."""
 TRANSPORT_SEED = 5_000_000
-FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
-"""Seconds after the release at which frames are rendered (the lift starts 0.5 s after it)."""
-FRAME_SIZE = (360, 480)
 
 
 @dataclass(frozen=True)
@@ -126,36 +124,6 @@ class TransportSettings:
     def self_support(self) -> float:
         """The ``self_support`` recorded in the CSV: the lift's share, NaN for a drag."""
         return self.lift_self_support if self.task == "lift" else np.nan
-
-
-class _FrameGrabber:
-    """Renders the scene from a fixed side camera at the trace samples nearest ``times``."""
-
-    def __init__(self, scene: TransportScene, times: tuple[float, ...], task: str) -> None:
-        import mujoco
-
-        self.renderer = mujoco.Renderer(scene.model, *FRAME_SIZE)
-        self.camera = mujoco.MjvCamera()
-        lookat = (scene.base_position() + scene.torso_position()) / 2
-        if task == "drag":
-            lookat[0] -= 0.5
-        lookat[2] = 1.1
-        self.camera.lookat[:] = lookat
-        self.camera.distance = 3.4 if task == "drag" else 2.5
-        self.camera.azimuth, self.camera.elevation = 90.0, -10.0
-        self.times, self.t0 = list(times), scene.data.time
-        self.frames: list[tuple[float, np.ndarray]] = []
-
-    def __call__(self, scene: TransportScene) -> None:
-        from wam.sim.render import render_frame
-
-        t = scene.data.time - self.t0
-        if self.times and t >= self.times[0] - 1e-9:
-            self.times.pop(0)
-            self.frames.append((t, render_frame(self.renderer, scene, False, self.camera)))
-
-    def close(self) -> None:
-        self.renderer.close()
 
 
 def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
@@ -247,7 +215,7 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
         grabber = None
         if grab_frames and k == 0:
             try:
-                grabber = _FrameGrabber(scene, FRAME_TIMES[task], task)
+                grabber = FrameGrabber(scene, FRAME_TIMES[task], task)
             except Exception as err:  # no OpenGL on this machine: keep the numbers
                 print(f"warning: cannot render frames: {err}", file=sys.stderr)
         if recorder is not None:
@@ -289,54 +257,6 @@ def summarize(frame: pd.DataFrame) -> list[str]:
                      f"held {int(group['held'].sum())}/{len(group)}; Γ-successful holds that "
                      f"hold physically: {frac}; corr(Γ_U, held) = {corr_s}")
     return lines
-
-
-def _png_bytes(fig: Any) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    return buf.getvalue()
-
-
-def plot_traces(traces: dict[str, TransportTrace], task: str, path: Path) -> None:
-    """Robot and humanoid displacement over time, first episode of each body."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    axis, sign = (0, -1.0) if task == "drag" else (2, 1.0)
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    for i, (body, tr) in enumerate(traces.items()):
-        color = f"C{i}"
-        ax.plot(tr.t, sign * (tr.base[:, axis] - tr.base[0, axis]), color=color, ls="--",
-                label=f"robot ({body})")
-        ax.plot(tr.t, sign * (tr.torso[:, axis] - tr.torso[0, axis]), color=color,
-                label=f"humanoid torso ({body})")
-    ax.set_xlabel("time after release (s)")
-    ax.set_ylabel("backward displacement (m)" if task == "drag" else "rise (m)")
-    ax.set_title(f"transport: {task}, first episode per body")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    atomic_write_bytes(path, _png_bytes(fig))
-    plt.close(fig)
-
-
-def stitch_frames(frames: list[tuple[float, np.ndarray]], title: str, path: Path) -> None:
-    """The rendered frames side by side, each labelled with its time, in one PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, len(frames), figsize=(3.2 * len(frames), 2.8))
-    for ax, (t, image) in zip(np.atleast_1d(axes), frames, strict=True):
-        ax.imshow(image)
-        ax.set_title(f"t = {t:.1f} s", fontsize=9)
-        ax.axis("off")
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    atomic_write_bytes(path, _png_bytes(fig))
-    plt.close(fig)
 
 
 def output_stem(task: str, self_support: float = LIFT_SELF_SUPPORT) -> str:

@@ -16,7 +16,6 @@ single small LSTM step: more threads only add overhead).
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
@@ -25,6 +24,7 @@ from typing import IO, Any
 
 import torch
 
+from wam.commands import ArgumentParser
 from wam.deploy.controller import HoldingController, check_names
 
 FIELDS = ("joint_angles", "skeleton", "reset")
@@ -90,7 +90,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         from wam.deploy.export import main as export_main
 
         return export_main(argv[1:])
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog="python -m wam.deploy",
         description="Joint targets for Baxter from a trained holding policy: JSON lines on "
                     "stdin (joint_angles, skeleton in the base frame), JSON lines on stdout.")

@@ -11,7 +11,6 @@ extra (``pip install -e '.[deploy]'``).
 
 from __future__ import annotations
 
-import argparse
 import io
 import json
 import os
@@ -25,6 +24,7 @@ from typing import Any
 import torch as th
 from torch import nn
 
+from wam.commands import ArgumentParser
 from wam.config import load_run_config
 from wam.deploy.controller import HoldingController, _resolve_paths
 from wam.deploy.onnx_policy import (
@@ -143,7 +143,7 @@ def _write_bytes_atomic(path: Path, data: bytes) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``export --policy RUN_DIR [--config CONFIG] --out FILE.onnx``; exit code 2 on bad input."""
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog="python -m wam.deploy export",
         description="Write a trained run's deterministic actor (LSTM state as explicit "
                     "inputs/outputs) and its settings as one ONNX file for onnxruntime.")

@@ -6,7 +6,6 @@ Collects the run directories, writes figures, tables, results.json and README.md
 
 from __future__ import annotations
 
-import argparse
 import datetime as dt
 import json
 import os
@@ -16,8 +15,9 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
+from wam.commands import ArgumentParser
 from wam.provenance import git_commit
 
 from .collect import collect
@@ -27,16 +27,8 @@ from .write import write_report
 RUN_FIRST = "python -m wam.run -m obs=wl,w,pos seed=0-4"
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are a single line on stderr (exit 2)."""
-
-    def error(self, message: str) -> NoReturn:
-        print(f"{self.prog}: error: {message} (see --help)", file=sys.stderr)
-        sys.exit(2)
-
-
-def _parser() -> _Parser:
-    p = _Parser(prog="python -m wam.report", description="Build the reproduction report.")
+def _parser() -> ArgumentParser:
+    p = ArgumentParser(prog="python -m wam.report", description="Build the reproduction report.")
     p.add_argument("--runs", default="runs", help="runs root (default: runs)")
     p.add_argument("--out", default="reports", help="output directory (default: reports)")
     p.add_argument(
