@@ -4,8 +4,11 @@ Runs the scripted reference hold (``wam.envs.scripted``), the zero action and a 
 policy on each body at the centre of the placement square, still and in waves, in both scenarios,
 and writes ``calibration.json`` (final total linking per policy: mean, min, max; arm height above
 the shoulders or the body's centre line; ``results`` is the upright scenario's Γ_U, ``horizontal``
-the horizontal one's Γ_H) and ``calibration_holds.png`` (the scripted holds on the still bodies,
-one row per scenario, the linking in the captions).
+the horizontal one's Γ_H, both with the paper's ``anchor`` water; ``water`` the same tables with
+every other water model, ``water["buoyant"][scenario]``, ``wam.sim.water``; ``horizontal_height``
+the scripted cradle's Γ_H on each still body placed higher or lower, per water model) and
+``calibration_holds.png`` (the scripted holds on the still bodies, one row per scenario, the
+linking in the captions).
 """
 
 from __future__ import annotations
@@ -17,12 +20,14 @@ from typing import Any
 import numpy as np
 
 from wam.commands import ArgumentParser
+from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import scripted_policy
 from wam.files import atomic_write_bytes, atomic_write_json
 from wam.provenance import git_commit, machine
 from wam.sim.humanoid import PRESETS
 from wam.sim.scene import SCENARIOS
+from wam.sim.water import WATER_MODES
 
 POLICIES = ("scripted", "zero", "random")
 LINKING_SYMBOL = {"upright": "Γ_U", "horizontal": "Γ_H"}
@@ -44,14 +49,15 @@ def episode(env: HoldingEnv, policy: str, seed: int, rng: np.random.Generator) -
     return info
 
 
-def calibrate(wave_episodes: int = 8, scenario: str = "upright") -> dict[str, Any]:
+def calibrate(wave_episodes: int = 8, scenario: str = "upright",
+              water: str = "anchor") -> dict[str, Any]:
     """Final total linking (Γ_U or Γ_H) statistics of each policy × body × motion in
-    ``scenario`` (deterministic: fixed seeds)."""
+    ``scenario`` with the ``water`` model (deterministic: fixed seeds)."""
     rng = np.random.default_rng(0)
     out: dict[str, Any] = {}
     for body in PRESETS:
         for motion in ("still", "waves"):
-            env = HoldingEnv(scenario=scenario, body=body, motion=motion)
+            env = HoldingEnv(scenario=scenario, body=body, motion=motion, water=water)
             n = wave_episodes if motion == "waves" else 1
             for policy in POLICIES:
                 infos = [episode(env, policy, s, rng) for s in range(n)]
@@ -62,6 +68,27 @@ def calibrate(wave_episodes: int = 8, scenario: str = "upright") -> dict[str, An
                     "arm_height_max": float(max(i["z_r"] + i["z_l"] for i in infos)),
                 }
             env.close()
+    return out
+
+
+HEIGHT_OFFSETS = (-0.12, -0.08, -0.04, -0.02, 0.0, 0.02, 0.04, 0.08, 0.12)
+"""Shifts (m) of a still body's placement height at which the scripted hold is scored."""
+
+
+def height_profile(scenario: str = "horizontal", water: str = "anchor") -> dict[str, Any]:
+    """The scripted hold's final Γ on each still body placed ``HEIGHT_OFFSETS`` higher: how far
+    the person may be from the height the hold was made for (the waves move it ±12.5 cm).
+    Returns ``{body: {offset: Γ}}`` (offsets as text, metres)."""
+    out: dict[str, Any] = {}
+    for body in PRESETS:
+        row = {}
+        for dz in HEIGHT_OFFSETS:
+            env = HoldingEnv(scenario=scenario, body=body, motion="still", water=water,
+                             domain=Domain(name=f"dz{dz:+.2f}", dz=(dz, dz)))
+            row[f"{dz:+.2f}"] = float(episode(env, "scripted", 0,
+                                              np.random.default_rng(0))["linking"])
+            env.close()
+        out[body] = row
     return out
 
 
@@ -101,8 +128,13 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     results = {scenario: calibrate(scenario=scenario) for scenario in SCENARIOS}
+    water = {mode: {scenario: calibrate(scenario=scenario, water=mode) for scenario in SCENARIOS}
+             for mode in WATER_MODES if mode != "anchor"}
+    heights = {mode: height_profile("horizontal", mode) for mode in WATER_MODES}
     atomic_write_json(args.out / "calibration.json", {"results": results["upright"],
                                                       "horizontal": results["horizontal"],
+                                                      "water": water,
+                                                      "horizontal_height": heights,
                                                       "git_commit": git_commit(),
                                                       "machine": machine()})
     try:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wam.calibrate import calibrate
+from wam.calibrate import HEIGHT_OFFSETS, calibrate, height_profile
 from wam.envs.scripted import (
     CRADLE_BENT_JOINTS,
     ScriptedCradle,
@@ -18,6 +18,7 @@ from wam.envs.scripted import (
     scripted_policy,
 )
 from wam.sim.baxter import POSES, mirror_arm
+from wam.sim.water import WATER_MODES
 
 BODIES = ("standard", "slim", "stout")
 
@@ -99,3 +100,15 @@ def test_horizontal_zero_and_random_policies_stay_low(horizontal_table: dict) ->
     for body in BODIES:
         assert horizontal_table[f"{body}/waves/zero"]["linking_max"] < 0.5
         assert horizontal_table[f"{body}/still/random"]["linking_mean"] < 1.0
+
+
+@pytest.mark.parametrize("water", WATER_MODES)
+def test_the_cradle_is_made_for_one_height(water: str) -> None:
+    """The scripted cradle's Γ_H peaks where the body floats at rest and falls below the
+    success threshold a few centimetres above it (the waves move the body ±12.5 cm)."""
+    profile = height_profile("horizontal", water)
+    for body, row in profile.items():
+        assert list(row) == [f"{dz:+.2f}" for dz in HEIGHT_OFFSETS]
+        best = max(row, key=row.__getitem__)
+        assert abs(float(best)) <= 0.02, (body, row)
+        assert row["+0.12"] < 1.5 and row["+0.12"] < row["+0.00"] - 0.4, (body, row)
