@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import fmt, generalization, markdown, sentences, targets, videos
+from . import fmt, generalization, markdown, sentences, targets, videos, water
 from .collect import Collection, failed_runs
 from .paper import PaperReference
 from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table, transport_table
@@ -265,6 +265,11 @@ def _generalization(ctx: Context) -> list[str]:
     return lines + _figure(ctx, "fig_generalization.png",
                            "Closed-loop success per grid condition (bars, ± s.d. over seeds) and "
                            "the open-loop control (o), per representation and training domain.")
+
+
+@section("water")
+def _water(ctx: Context) -> list[str]:
+    return water.markdown_lines(ctx.results.get("water") or {})
 
 
 @section("targets")

@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 
 from wam.files import atomic_write_bytes
 
-from . import generalization, videos
+from . import generalization, videos, water
 from .collect import (
     Collection,
     load_holds,
@@ -136,6 +136,7 @@ def write_report(
     if results["generalization"]:
         grid = pd.DataFrame(results["generalization"]["grid"])
         payload["fig_generalization.png"] = generalization.figure_png(grid)
+    results["water"] = water.results(collection.root, meta.get("calibration"))
     payload["results.json"] = (
         json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n"
     ).encode()

@@ -1,0 +1,93 @@
+"""The report's water section: read from run folders by their configs, never by their names."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from wam.report import water
+
+
+def make_run(root: Path, name: str, scenario: str = "upright", trained: str | None = None,
+             success: float = 0.9, buoyant: float | None = 0.5,
+             cradle: list[tuple[str, int, float, float]] | None = None) -> Path:
+    run = root / name
+    (run / "eval").mkdir(parents=True)
+    env = {"max_steps": 10} if trained is None else {"max_steps": 10, "water": trained}
+    cfg = {"experiment": "exp", "scenario": {"name": scenario}, "obs": {"name": "wl"},
+           "seed": 3, "env": env, "algo": {"name": "fast"}}
+    (run / "config.yaml").write_text(yaml.safe_dump(cfg))
+    (run / "summary.json").write_text(json.dumps({
+        "episodes": 3000, "success_rate": success, "final_linking_mean": 1.5,
+        "final_eval_episodes": 100}))
+    n = 10
+    own = pd.DataFrame({"condition": "standard", "batch": 0, "episode": range(n),
+                        "final_linking": 2.0, "success": [1] * int(n * success)
+                        + [0] * (n - int(n * success))})
+    own.to_csv(run / "eval" / "success.csv", index=False)
+    if buoyant is not None:
+        other = "buoyant" if (trained or "anchor") == "anchor" else "anchor"
+        rows = own.assign(water=other, success=[1] * int(n * buoyant)
+                          + [0] * (n - int(n * buoyant)))
+        rows.to_csv(run / "eval" / "water.csv", index=False)
+    if cradle is not None:
+        pd.DataFrame([{"task": "cradle", "body": b, "episode": k, "final_linking": 1.6,
+                       "gamma_success": 1, "robot_displacement": 0.15,
+                       "humanoid_displacement": rise, "ratio": rise / 0.15,
+                       "held": int(rise >= 0.1), "self_support": float("nan"),
+                       "arm_share": share, "torque_share": 1.0}
+                      for b, k, rise, share in cradle]).to_csv(run / "eval" / "transport.csv",
+                                                              index=False)
+    return run
+
+
+def test_policies_in_both_waters_side_by_side(tmp_path: Path) -> None:
+    make_run(tmp_path / "a" / "deep", "x1", success=0.9, buoyant=0.5)     # any depth
+    make_run(tmp_path, "named-as-horizontal", trained="buoyant", success=0.8, buoyant=0.3)
+    table = water.policy_table(tmp_path)
+    got = {(r.trained_water, r.water): r.success for r in table.itertuples()}
+    assert got == {("anchor", "anchor"): 90.0, ("anchor", "buoyant"): 50.0,
+                   ("buoyant", "buoyant"): 80.0, ("buoyant", "anchor"): 30.0}
+    lines = "\n".join(water.markdown_lines(water.results(tmp_path, None)))
+    assert "90.0 %" in lines and "50.0 %" in lines and "| buoyant | standard |" in lines
+
+
+def test_horizontal_training_and_cradle(tmp_path: Path) -> None:
+    make_run(tmp_path, "h1", scenario="horizontal", success=0.26, buoyant=None)
+    make_run(tmp_path, "h2", scenario="horizontal", trained="buoyant", success=0.0,
+             buoyant=None, cradle=[("slim", 0, 0.12, 0.7), ("slim", 1, 0.08, 0.5)])
+    training = water.training_table(tmp_path)
+    assert sorted(zip(training["trained_water"], training["success"])) == [
+        ("anchor", 26.0), ("buoyant", 0.0)]
+    cradle = water.cradle_table(tmp_path)
+    assert len(cradle) == 1
+    row = cradle.iloc[0]
+    assert row["body"] == "slim" and row["held"] == 50.0 and row["n"] == 2
+    assert abs(row["arm_share"] - 60.0) < 1e-9 and row["saturated"] == 100.0
+    res = water.results(tmp_path, None)
+    assert res["cradle"] and len(res["training"]) == 2
+
+
+def test_calibration_tables(tmp_path: Path) -> None:
+    table = {"standard/still/scripted": {"linking_mean": 1.6, "linking_min": 1.6},
+             "standard/waves/scripted": {"linking_mean": 1.2, "linking_min": 0.9},
+             "standard/waves/zero": {"linking_mean": 0.1, "linking_min": 0.1}}
+    calibration = {"results": table, "horizontal": table,
+                   "water": {"buoyant": {"horizontal": table}},
+                   "horizontal_height": {"anchor": {"standard": {"+0.00": 1.61, "+0.12": 0.96}}}}
+    res = water.results(tmp_path, calibration)
+    assert set(res["scripted"]) == {f"{s}/standard/{m}/{w}" for s, w in (
+        ("upright", "anchor"), ("horizontal", "anchor"), ("horizontal", "buoyant"))
+        for m in ("still", "waves")}
+    lines = "\n".join(water.markdown_lines(res))
+    assert "| horizontal | standard | 1.60 | 1.20 [0.90] | 1.60 | 1.20 [0.90] |" in lines
+    assert "| anchor | standard | 1.61 | 0.96 |" in lines
+
+
+def test_nothing_to_show(tmp_path: Path) -> None:
+    make_run(tmp_path, "plain", buoyant=None)
+    assert water.results(tmp_path, None) == {}
+    assert "No water-model results" in water.markdown_lines({})[0]
