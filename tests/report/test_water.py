@@ -60,7 +60,7 @@ def test_horizontal_training_and_cradle(tmp_path: Path) -> None:
     make_run(tmp_path, "h2", scenario="horizontal", trained="buoyant", success=0.0,
              buoyant=None, cradle=[("slim", 0, 0.12, 0.7), ("slim", 1, 0.08, 0.5)])
     training = water.training_table(tmp_path)
-    assert sorted(zip(training["trained_water"], training["success"])) == [
+    assert sorted(zip(training["trained_water"], training["success"], strict=True)) == [
         ("anchor", 26.0), ("buoyant", 0.0)]
     cradle = water.cradle_table(tmp_path)
     assert len(cradle) == 1

@@ -176,10 +176,12 @@ def markdown_lines(res: Mapping[str, Any]) -> list[str]:
     if not policies.empty:
         lines += ["Trained policies in both water models (Table II conditions, 5 × 100 "
                   "episodes, the same seeds; success %, mean final Γ):", "",
-                  "| policy | trained with | condition | anchor | buoyant |", "|---|---|---|---|---|"]
-        keys = ["experiment", "scenario", "obs", "domain", "seed", "trained_water", "condition"]
-        for key, g in policies.groupby(keys, sort=False):
-            label = dict(zip(keys, key, strict=True))
+                  "| policy | trained with | condition | anchor | buoyant |",
+                  "|---|---|---|---|---|"]
+        columns = ["experiment", "scenario", "obs", "domain", "seed", "trained_water",
+                   "condition"]
+        for key, g in policies.groupby(columns, sort=False):
+            label = dict(zip(columns, key, strict=True))
             cells = {r.water: f"{fmt.num(r.success, 1)} % (Γ {fmt.num(r.final_linking)})"
                      for r in g.itertuples()}
             lines.append(f"| {label['experiment']} {label['scenario']} {label['obs']} "
