@@ -182,12 +182,12 @@ def markdown_lines(res: Mapping[str, Any]) -> list[str]:
                    "condition"]
         for key, g in policies.groupby(columns, sort=False):
             label = dict(zip(columns, key, strict=True))
-            cells = {r.water: f"{fmt.num(r.success, 1)} % (Γ {fmt.num(r.final_linking)})"
-                     for r in g.itertuples()}
+            by_water = {r.water: f"{fmt.num(r.success, 1)} % (Γ {fmt.num(r.final_linking)})"
+                        for r in g.itertuples()}
             lines.append(f"| {label['experiment']} {label['scenario']} {label['obs']} "
                          f"{label['domain']} seed {label['seed']} | {label['trained_water']} | "
-                         f"{label['condition']} | {cells.get('anchor', '—')} | "
-                         f"{cells.get('buoyant', '—')} |")
+                         f"{label['condition']} | {by_water.get('anchor', '—')} | "
+                         f"{by_water.get('buoyant', '—')} |")
         lines.append("")
     training = pd.DataFrame(res.get("training") or [])
     if not training.empty:
