@@ -219,3 +219,13 @@ def test_cli_cradle_records_the_arm_load(tiny_run: Any, cli: Cli, tmp_path: Path
     # negative down to −reserve: a person pushed under carries more than their weight
     assert -WaterParams().reserve <= frame["arm_share"].iloc[0] <= 1.0
     assert 0.0 <= frame["torque_share"].iloc[0] <= 1.0 + 1e-6
+
+
+def test_cli_takes_a_shipped_policy_by_name(cli: Cli) -> None:
+    proc = cli("transport", "run_dir=nonesuch", timeout=60)
+    assert proc.returncode == 2
+    line = proc.stderr.strip()
+    assert line.startswith("error: policy='nonesuch'") and "horizontal-paper-wl" in line
+    proc = cli("transport", "run_dir=horizontal-paper-wl", "task=cradle", timeout=120)
+    assert proc.returncode == 2  # resolved to the horizontal run, whose water is the anchor
+    assert "env.water=anchor" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1

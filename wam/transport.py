@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 from typing import NoReturn
 
 import hydra
@@ -79,7 +78,12 @@ def settings_of(tcfg: DictConfig) -> TransportSettings:
 def main(tcfg: DictConfig) -> None:
     """Hydra entry point: check the options, then hold and transport for one run."""
     settings = settings_of(tcfg)
-    run_dir = Path(str(tcfg.run_dir)) if tcfg.run_dir is not None else None
+    from wam.agents.manifest import resolve_policy
+
+    try:
+        run_dir = resolve_policy(str(tcfg.run_dir)) if tcfg.run_dir is not None else None
+    except ValueError as err:
+        _fail(str(err))
     if run_dir is None or not (run_dir / "final_model.zip").exists() \
             or not (run_dir / "config.yaml").exists():
         _fail(f"run_dir={tcfg.run_dir!r} is not a trained run (needs config.yaml and "
