@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 import pytest
+from omegaconf import OmegaConf
 
 if TYPE_CHECKING:
     from conftest import Cli, TinyRun
@@ -202,3 +203,26 @@ def test_quoted_run_dir_as_documented(cli: Cli, tiny_run: TinyRun, tmp_path: Pat
                "episodes=1", "n_envs=1")
     assert proc.returncode == 0, proc.stderr
     assert (run_dir / "eval" / "success.csv").exists()
+
+
+def test_a_horizontal_run_is_scored_on_the_three_bodies(monkeypatch: pytest.MonkeyPatch,
+                                                         tmp_path: Path) -> None:
+    """The horizontal conditions: the standard body keeps its name and seeds (``horizontal``,
+    the first condition), slim and stout come beside it."""
+    import wam.evaluate as ev
+
+    seen: dict[str, dict] = {}
+
+    def fake(cfg, model, conditions, batches, episodes, n_envs):  # noqa: ANN001
+        seen.update(conditions)
+        return ev.pd.DataFrame(columns=["condition", "batch", "episode", "final_linking",
+                                        "success"])
+
+    monkeypatch.setattr(ev, "success_protocol", fake)
+    run = tmp_path / "run"
+    shutil.copytree(ev.resolve_policy("horizontal-paper-wl"), run)
+    shutil.rmtree(run / "eval", ignore_errors=True)
+    ev.evaluate_run(run, OmegaConf.create({"protocols": ["success"], "batches": 1,
+                                           "episodes": 1, "n_envs": 1}))
+    assert list(seen) == ["horizontal", "horizontal-slim", "horizontal-stout"]
+    assert seen["horizontal"] == {} and seen["horizontal-stout"] == {"body": "stout"}

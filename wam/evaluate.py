@@ -4,7 +4,8 @@
 
 Protocols (all with the deterministic policy, 10 steps, random placement in the square):
 - ``success`` (Table II): bodies standard / slim / stout, ``batches`` × ``episodes``, waves;
-  success = final Γ > Γ_ref. A horizontal run is scored on its own scenario (``horizontal``).
+  success = final Γ > Γ_ref. A horizontal run is scored on its own scenario with the same
+  bodies (``horizontal`` — the standard body —, ``horizontal-slim``, ``horizontal-stout``).
 - ``floating``: the fixed, tilted humanoid, same protocol.
 - ``noise`` (Fig. 8): σ ∈ ``sigmas`` on the standard body, Γ after every step.
 - ``pictures``: Fig. 4 matrices of one episode and rendered final holds (Fig. 7).
@@ -12,6 +13,8 @@ Protocols (all with the deterministic policy, 10 steps, random placement in the 
   controls (``wam.generalization``), and the scripted hold's Γ per condition.
 - ``video``: the pictures' episodes as MP4 + looping GIF, ``eval/videos/`` (``wam.video``);
   not in the default list: ``"protocols=[video]"``.
+- ``water``: the success (and floating) conditions in every other water model than the run's
+  (``wam.sim.water``), same seeds, ``eval/water.csv``; not in the default list.
 Every protocol but ``generalization`` runs the paper's test domain whatever the run was trained
 on (placement in the square and wave phase only).
 Results go to ``<run_dir>/eval/`` (written atomically); ``run_dir`` may also be a folder of runs
@@ -44,6 +47,7 @@ from wam.envs.holding import HoldingEnv
 from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
 from wam.generalization import generalization_protocol, load_grid, reachable
 from wam.provenance import git_commit, machine
+from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
 from wam.sim.water import WATER_MODES
 
@@ -169,7 +173,8 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
     protocols = list(ecfg.protocols)
     conditions: dict[str, dict[str, Any]]
     if cfg.scenario.name == "horizontal":
-        conditions = {"horizontal": {}}
+        conditions = {"horizontal": {}, **{f"horizontal-{b}": {"body": b}
+                                           for b in PRESETS if b != "standard"}}
     else:
         conditions = {b: {"body": b, "motion": MotionParams(name="waves")}
                       for b in ("standard", "slim", "stout")}
