@@ -23,6 +23,8 @@ import yaml
 
 from . import fmt
 
+FINDINGS = Path(__file__).resolve().parent / "findings" / "water.md"
+"""What the water results mean (hand-written, shown under the section's tables)."""
 SATURATED = 0.99
 """An arm actuator at this share of its effort limit or more counts as saturated."""
 
@@ -216,4 +218,6 @@ def markdown_lines(res: Mapping[str, Any]) -> list[str]:
                          f"{fmt.num(r.rise)} of {fmt.num(r.robot_rise)} | "
                          f"{fmt.num(r.arm_share, 1)} % | {fmt.num(r.saturated, 1)} % |")
         lines.append("")
+    if FINDINGS.exists():
+        lines += [FINDINGS.read_text().strip(), ""]
     return lines
