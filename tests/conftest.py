@@ -24,7 +24,8 @@ TINY_ARGS = (
     "algo.vec_env=dummy",
     "train.final_eval_episodes=4",
 )
-TINY_RUN_NAME = "upright-standard-wl-sigma0.0"
+TINY_RUN_PREFIX = "upright-standard-wl-sigma0.0-"
+"""The readable part of the tiny run's config folder (the rest is the config's hash)."""
 
 Cli = Callable[..., subprocess.CompletedProcess]
 
@@ -73,9 +74,16 @@ def train_tiny(runs_root: Path, *extra: str) -> TinyRun:
     args = (f"runs_root={runs_root}", *TINY_ARGS, *extra)
     proc = run_cli("run", *args)
     assert proc.returncode == 0, proc.stderr
-    seed = next((a.split("=", 1)[1] for a in extra if a.startswith("seed=")), "0")
-    run_dir = runs_root / "default" / TINY_RUN_NAME / f"seed={seed}"
-    return TinyRun(runs_root, run_dir, args, proc.stdout, proc.stderr)
+    return TinyRun(runs_root, printed_run_dir(proc.stdout), args, proc.stdout, proc.stderr)
+
+
+def printed_run_dir(stdout: str) -> Path:
+    """The run folder ``wam.run`` named in its last ``done:`` / ``skipped:`` line."""
+    for line in reversed(stdout.splitlines()):
+        for start in ("done: ", "complete already, skipped: "):
+            if line.startswith(start):
+                return Path(line.removeprefix(start).split("  ")[0])
+    raise AssertionError(f"no run folder in the output: {stdout!r}")
 
 
 @pytest.fixture(scope="session")

@@ -19,6 +19,8 @@ import pandas as pd
 import pytest
 from omegaconf import OmegaConf
 
+from conftest import printed_run_dir
+
 if TYPE_CHECKING:
     from conftest import Cli, TinyRun
 
@@ -197,6 +199,18 @@ def wait_for_checkpoint(state_path: Path, proc: subprocess.Popen, episodes: int,
     raise AssertionError(f"no checkpoint with {episodes} episodes after {timeout} s")
 
 
+def wait_for_run_dir(runs_root: Path, proc: subprocess.Popen, timeout: float = 300) -> Path:
+    """The one run folder ``proc`` creates below ``runs_root`` (its name holds a hash)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = sorted(runs_root.glob("default/*/seed=0"))
+        if found:
+            return found[0]
+        assert proc.poll() is None, "training ended before creating its folder"
+        time.sleep(0.05)
+    raise AssertionError(f"no run folder after {timeout} s")
+
+
 @pytest.fixture(scope="module", params=["SIGINT", "SIGTERM", "SIGKILL"])
 def resumed(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory,
             tiny_args: tuple[str, ...], wam_cmd: Callable[..., list[str]],
@@ -206,12 +220,12 @@ def resumed(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFac
     runs_root = tmp_path_factory.mktemp(f"resume_{request.param}")
     args = (f"runs_root={runs_root}", *tiny_args, f"train.episodes={RESUME_EPISODES}",
             "train.checkpoint_every=16")
-    run_dir = runs_root / "default" / "upright-standard-wl-sigma0.0" / "seed=0"
     log = runs_root / "first.log"
     with log.open("w") as out:
         proc = subprocess.Popen(wam_cmd("run", *args), cwd=repo_root, env=wam_env, stdout=out,
                                 stderr=subprocess.STDOUT, text=True)
         try:
+            run_dir = wait_for_run_dir(runs_root, proc)
             seen = wait_for_checkpoint(run_dir / "checkpoints" / "state.json", proc, 16)
             proc.send_signal(sig)
             returncode = proc.wait(timeout=120)
@@ -307,7 +321,7 @@ def test_resumed_run_uses_train_torch_threads(tiny_run: TinyRun, tmp_path: Path,
     (run_dir / "summary.json").unlink()
     args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
             for a in tiny_run.args]
-    proc = subprocess.run([sys.executable, "-c", THREADS_SCRIPT, *args, "train.episodes=34",
+    proc = subprocess.run([sys.executable, "-c", THREADS_SCRIPT, *args,
                            "train.torch_threads=1"], cwd=repo_root, env=wam_env,
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
@@ -324,7 +338,7 @@ def test_paper_algo_tiny_run(cli: Cli, tmp_path: Path) -> None:
     proc = cli("run", f"runs_root={tmp_path}", "train=smoke", "algo=paper",
                "train.final_eval_episodes=4")
     assert proc.returncode == 0, proc.stderr
-    run_dir = tmp_path / "default" / "upright-standard-wl-sigma0.0" / "seed=0"
+    run_dir = printed_run_dir(proc.stdout)
     cfg = OmegaConf.load(run_dir / "config.yaml")
     assert (cfg.algo.name, cfg.algo.n_envs, cfg.algo.n_steps, cfg.algo.batch_size,
             cfg.algo.n_epochs, cfg.algo.vec_env) == ("paper", 1, 10, 10, 4, "dummy")
@@ -335,3 +349,94 @@ def test_paper_algo_tiny_run(cli: Cli, tmp_path: Path) -> None:
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["algo"] == "paper" and summary["episodes"] == 32
     assert 0.0 <= summary["success_rate"] <= 1.0
+
+
+# --- identity: the whole config names the folder (issue #12 §2) --------------------------------
+
+
+def test_another_config_is_another_folder(tiny_run: TinyRun,
+                                          other_runs: dict[str, TinyRun]) -> None:
+    """``train.episodes=4`` after 32 episodes trains a run of its own (it used to be skipped)."""
+    short = other_runs["seed1"]
+    assert short.run_dir.parent != tiny_run.run_dir.parent
+    assert short.run_dir.parent.name.startswith(tiny_run.run_dir.parent.name.rsplit("-", 1)[0])
+    assert json.loads((short.run_dir / "summary.json").read_text())["episodes"] == 4
+    assert json.loads((tiny_run.run_dir / "summary.json").read_text())["episodes"] == 32
+
+
+def test_config_yaml_names_identity_and_overrides(tiny_run: TinyRun) -> None:
+    text = (tiny_run.run_dir / "config.yaml").read_text()
+    lines = text.splitlines()
+    assert lines[0].startswith(f"# run {tiny_run.run_dir.parent.name}: identity")
+    assert lines[1] == f"# overrides: {' '.join(tiny_run.args)}"
+    assert "train.episodes=32" in text.split("# differs from the defaults:")[1].split("\n\n")[0]
+
+
+def test_experiment_with_a_path_separator_is_refused(cli: Cli, tmp_path: Path) -> None:
+    runs_root = tmp_path / "runs"
+    for bad in ("../../x", "a/b", "..", ".hidden"):
+        proc = cli("run", f"runs_root={runs_root}", f"experiment={bad}", "train=smoke")
+        assert proc.returncode == 2, proc.stderr
+        assert proc.stderr.count("\n") == 1 and proc.stderr.startswith(f"error: experiment='{bad}'")
+        assert "no path separators" in proc.stderr
+    assert not runs_root.exists() and sorted(tmp_path.iterdir()) == []
+
+
+def test_second_process_on_a_locked_run_exits_with_one_line(cli: Cli, tiny_run: TinyRun,
+                                                            tmp_path: Path) -> None:
+    from wam.runs.lock import BUSY_EXIT, run_lock
+
+    runs_root = tmp_path / "runs"
+    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
+        tiny_run.runs_root))
+    (run_dir / "summary.json").unlink()
+    before = snapshot(run_dir)
+    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
+            for a in tiny_run.args]
+    with run_lock(run_dir):
+        proc = cli("run", *args)
+        after = snapshot(run_dir)
+    assert proc.returncode == BUSY_EXIT
+    assert proc.stderr.count("\n") == 1, proc.stderr
+    assert proc.stderr.startswith(f"error: {run_dir} is in use by another process")
+    assert {k: v for k, v in after.items() if k != ".lock"} == {
+        k: v for k, v in before.items() if k != ".lock"}
+
+
+def test_kill_before_the_first_checkpoint_reruns_clean(cli: Cli, tiny_run: TinyRun,
+                                                       tmp_path: Path) -> None:
+    """A run with logs but no checkpoint (killed early) starts over: no duplicate CSV rows."""
+    runs_root = tmp_path / "runs"
+    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
+        tiny_run.runs_root))
+    for name in ("summary.json", "final_model.zip"):
+        (run_dir / name).unlink()
+    shutil.rmtree(run_dir / "checkpoints")
+    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
+            for a in tiny_run.args]
+    proc = cli("run", *args)
+    assert proc.returncode == 0, proc.stderr
+    assert "resuming" not in proc.stdout
+    episodes = pd.read_csv(run_dir / "episodes.csv")["episode"].tolist()
+    assert episodes == list(range(1, 33))
+    evals = pd.read_csv(run_dir / "online_eval.csv")["episode"].tolist()
+    assert evals == sorted(set(evals))
+    first = pd.read_csv(tiny_run.run_dir / "episodes.csv")
+    again = pd.read_csv(run_dir / "episodes.csv")
+    columns = [c for c in EPISODE_FIELDS if c != "wall_time"]
+    pd.testing.assert_frame_equal(first[columns], again[columns], check_exact=True)
+
+
+def test_a_folder_holding_another_config_is_refused(cli: Cli, tiny_run: TinyRun,
+                                                    tmp_path: Path) -> None:
+    runs_root = tmp_path / "runs"
+    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
+        tiny_run.runs_root))
+    (run_dir / "summary.json").unlink()
+    config = run_dir / "config.yaml"
+    config.write_text(config.read_text().replace("episodes: 32", "episodes: 33"))
+    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
+            for a in tiny_run.args]
+    proc = cli("run", *args)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "is another config" in proc.stderr

@@ -8,6 +8,7 @@ and raises ``ConfigError`` with one line naming the key, the bad value and what 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -204,6 +205,11 @@ def register_configs() -> None:
     ConfigStore.instance().store(name="wam_schema", node=Config)
 
 
+EXPERIMENT_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
+"""An experiment is one folder below ``runs_root``: no path separators, no ``..``, not hidden
+(``.sweeps`` is Hydra's bookkeeping)."""
+
+
 def _check(ok: bool, key: str, value: object, allowed: str) -> None:
     if not ok:
         raise ConfigError(f"{key}={value!r} is not allowed; allowed: {allowed}")
@@ -264,6 +270,9 @@ def validate(cfg: DictConfig) -> DictConfig:
     except (TypeError, ValueError):
         ok = False
     _check(ok, "seed", seed, "a non-negative integer, or a range a-b in a sweep")
+    _check(EXPERIMENT_NAME.fullmatch(str(cfg.experiment)) is not None, "experiment",
+           cfg.experiment, "a folder name of letters, digits, '.', '_' and '-' that starts with "
+           "a letter or digit (no path separators)")
     _check(cfg.scenario.name in SCENARIOS, "scenario", cfg.scenario.name, ", ".join(SCENARIOS))
     _check(cfg.obs.name in OBS_MODES, "obs", cfg.obs.name, ", ".join(OBS_MODES))
     _check(cfg.motion.name in MOTIONS, "motion", cfg.motion.name, ", ".join(MOTIONS))
@@ -335,7 +344,3 @@ def _validate_numbers(cfg: DictConfig) -> None:
     _check(a.clip_range > 0, "algo.clip_range", a.clip_range, "> 0")
     _check(a.max_grad_norm > 0, "algo.max_grad_norm", a.max_grad_norm, "> 0")
 
-
-def run_name(cfg: DictConfig) -> str:
-    """The run's folder name below its experiment: ``<scenario>-<body>-<obs>-sigma<σ>``."""
-    return f"{cfg.scenario.name}-{cfg.body.name}-{cfg.obs.name}-sigma{float(cfg.noise.sigma)}"

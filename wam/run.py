@@ -1,15 +1,19 @@
 """``python -m wam.run``: one training run (or a sweep with ``-m``), resumable.
 
-Writes ``runs/<experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/``: ``config.yaml``,
-``checkpoints/``, ``tb/`` (TensorBoard), ``episodes.csv``, ``online_eval.csv``,
-``final_model.zip`` and, last and atomically, ``summary.json``. A run directory with a
-``summary.json`` is complete and is skipped when the command is repeated; one without it
-resumes from its last checkpoint (after Ctrl-C, SIGTERM or kill -9).
+Writes ``runs/<experiment>/<scenario>-<body>-<obs>-sigma<σ>-<hash>/seed=<n>/`` (the hash of the
+whole config but the seed: ``wam.runs.identity``): ``config.yaml`` (headed by the identity, the
+overrides and what differs from the defaults), ``checkpoints/``, ``tb/`` (TensorBoard),
+``episodes.csv``, ``online_eval.csv``, ``final_model.zip`` and, last and atomically,
+``summary.json``. A run directory with a ``summary.json`` is complete and is skipped when the
+command is repeated; one without it resumes from its last checkpoint (after Ctrl-C, SIGTERM or
+kill -9), or starts clean when it has none. One process at a time holds a run folder
+(``wam.runs.lock``): a second one exits with one line (exit code 75).
 """
 
 from __future__ import annotations
 
 import json
+import shutil
 import signal
 import sys
 import time
@@ -19,7 +23,7 @@ from typing import Any
 import hydra
 import numpy as np
 import torch
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from wam.agents.callbacks import TrainingMonitor
@@ -28,10 +32,13 @@ from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS, truncate_csv
 from wam.agents.rollout import run_episodes
 from wam.agents.storage import PolicyFileError, checkpoint_timesteps, load_model
 from wam.cli import run_checked
-from wam.config import Config, ConfigError, register_configs, run_name, validate
+from wam.config import Config, ConfigError, register_configs, validate
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_path, atomic_write_json, atomic_write_text
 from wam.provenance import git_commit, machine, versions
+from wam.runs.folders import read_config
+from wam.runs.identity import CONFIG_FILE, config_hash, config_text, run_dir_of
+from wam.runs.lock import BUSY_EXIT, RunBusyError, run_lock
 
 ONLINE_EVAL_SEED = 10_000
 FINAL_EVAL_SEED = 1_000_000
@@ -39,9 +46,9 @@ FINAL_EVAL_SEED = 1_000_000
 register_configs()
 
 
-def run_dir_of(cfg: DictConfig) -> Path:
-    """The stable, collision-free directory of a (validated) config."""
-    return Path(cfg.runs_root) / cfg.experiment / run_name(cfg) / f"seed={cfg.seed}"
+PARTIAL = ("episodes.csv", "online_eval.csv", "final_model.zip", "checkpoints", "tb")
+"""What a run writes before its summary; removed when a rerun finds no checkpoint to resume
+from (a kill before the first checkpoint), so it starts clean instead of appending."""
 
 
 def latest_checkpoint(run_dir: Path) -> tuple[Path, dict[str, Any]] | None:
@@ -73,17 +80,68 @@ class _StopFlag:
         return self.requested
 
 
-def train(cfg: DictConfig) -> dict[str, Any] | None:
-    """Train (or resume, or skip) the run of ``cfg``; return its summary, None if interrupted."""
+def claim_config(run_dir: Path, cfg: DictConfig, overrides: list[str] | None) -> None:
+    """Write the run's ``config.yaml``, or check that the one there is this config.
+
+    Raises:
+        ConfigError: the folder holds another config (a hand-made folder or a hash collision).
+    """
+    path = run_dir / CONFIG_FILE
+    if not path.exists():
+        atomic_write_text(path, config_text(cfg, overrides))
+        return
+    try:
+        theirs = config_hash(read_config(run_dir))
+    except Exception as err:  # noqa: BLE001 - any unreadable config is one line
+        raise ConfigError(f"{path} is unreadable ({str(err).splitlines()[0]}); move the folder "
+                          "away and rerun") from None
+    if theirs != config_hash(cfg):
+        raise ConfigError(f"{path} is another config (identity {theirs}, this one "
+                          f"{config_hash(cfg)}); move the folder away and rerun")
+
+
+def start_clean(run_dir: Path) -> None:
+    """Remove what a run killed before its first checkpoint left (``PARTIAL``)."""
+    for name in PARTIAL:
+        path = run_dir / name
+        if path.is_dir():
+            shutil.rmtree(path)
+        else:
+            path.unlink(missing_ok=True)
+
+
+def train(cfg: DictConfig, overrides: list[str] | None = None) -> dict[str, Any] | None:
+    """Train (or resume, or skip) the run of ``cfg``; return its summary, None if interrupted.
+
+    Args:
+        cfg: a validated config.
+        overrides: the command-line overrides it was composed with (for ``config.yaml``).
+
+    Raises:
+        RunBusyError: another process holds the run folder.
+        ConfigError: the run folder holds another config.
+    """
     run_dir = run_dir_of(cfg)
     summary_path = run_dir / "summary.json"
     if summary_path.exists():
         print(f"complete already, skipped: {run_dir}")
         return json.loads(summary_path.read_text())
     run_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+    with run_lock(run_dir):
+        if summary_path.exists():  # finished while we waited for the folder
+            print(f"complete already, skipped: {run_dir}")
+            return json.loads(summary_path.read_text())
+        claim_config(run_dir, cfg, overrides)
+        return _train(cfg, run_dir)
+
+
+def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
+    """The training of ``train``, with the run folder locked and its config checked."""
+    summary_path = run_dir / "summary.json"
     kwargs = env_kwargs(cfg)
     resume = latest_checkpoint(run_dir)
+    if resume is None:
+        start_clean(run_dir)
     done = resume[1]["episodes"] if resume else 0
     wall_offset = resume[1]["wall_time"] if resume else 0.0
     seed = int(cfg.seed)
@@ -151,6 +209,15 @@ def train(cfg: DictConfig) -> dict[str, Any] | None:
     return summary
 
 
+def _overrides() -> list[str] | None:
+    """The overrides of this job (a sweep's job: its own values), None outside Hydra."""
+    from hydra.core.hydra_config import HydraConfig
+
+    if not HydraConfig.initialized():
+        return None
+    return list(HydraConfig.get().overrides.task)
+
+
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     """Hydra entry point: validate, then train."""
@@ -160,10 +227,16 @@ def main(cfg: DictConfig) -> None:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)
     try:
-        summary = train(cfg)
+        summary = train(cfg, _overrides())
     except PolicyFileError as err:
         print(f"error: cannot resume: {err}", file=sys.stderr)
         sys.exit(2)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)
+    except RunBusyError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(BUSY_EXIT)
     if summary is None:
         sys.exit(130)
 

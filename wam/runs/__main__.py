@@ -1,0 +1,50 @@
+"""CLI: ``python -m wam.runs migrate PATH [--dry-run]`` (see ``wam.runs.migrate``).
+
+Prints one line per run moved and a summary; exit 0, 1 when a run could not be moved, 2 for a
+bad argument (nothing moved).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from .migrate import migrate
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        print(f"error: {message}; usage: python -m wam.runs migrate PATH [--dry-run]",
+              file=sys.stderr)
+        sys.exit(2)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit code."""
+    parser = _Parser(prog="python -m wam.runs", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    m = sub.add_parser("migrate", help="move old-layout runs into their config's folders")
+    m.add_argument("path", help="a folder of runs (any depth)")
+    m.add_argument("--dry-run", action="store_true", help="only print what would move")
+    args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    root = Path(args.path)
+    if not root.is_dir():
+        print(f"error: PATH {args.path!r} is not a directory; allowed: a folder of runs",
+              file=sys.stderr)
+        return 2
+    result = migrate(root, dry_run=args.dry_run)
+    verb = "would move" if args.dry_run else "moved"
+    for old, new in result.moved:
+        print(f"{verb} {old} -> {new}")
+    for problem in result.problems:
+        print(f"error: {problem}", file=sys.stderr)
+    print(f"{len(result.moved)} {verb}, {len(result.in_place)} in place already, "
+          f"{len(result.problems)} not moved")
+    return 1 if result.problems else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,171 @@
+"""A run's identity is its whole resolved configuration (issue #12 §2).
+
+A run lives in ``<runs_root>/<experiment>/<prefix>-<hash>/seed=<n>/``: ``<prefix>`` is
+``<scenario>-<body>-<obs>-sigma<σ>`` for people, ``<hash>`` the first ``HASH_CHARS`` hex digits
+of the SHA-256 of the canonical config (``identity``), so a different config is a different
+folder, the same config the same folder (skipped when complete, resumed when not), and a run
+can never be resumed under a changed config. The seeds of one config are sibling ``seed=<n>``
+folders under one config folder. The hash is computed by this module alone, the same way at
+train time (``wam.run``), at migration time (``wam.runs.migrate``) and when the report groups
+runs (``wam.report.collect``).
+
+The canonical config: the saved or composed config with the keys added since older runs were
+made filled in with the value those runs used (``wam.config.ADDED_KEYS``), merged onto the
+schema (``wam.config.Config``, so every key is present with its type: ``2`` and ``2.0`` are the
+same height), without the keys of ``EXCLUDED`` and without the ``ADDED_KEYS`` keys that hold
+their legacy value (adding a key with an ``ADDED_KEYS`` entry never renames earlier runs),
+serialised as sorted JSON.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import textwrap
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from wam.config import ADDED_KEYS, Config
+
+EXCLUDED = {
+    "seed": "the seeds of one config are sibling seed=<n> folders of one config folder",
+    "experiment": "where the run is filed (the folder above the config folder), not what it is",
+    "runs_root": "where the runs are (moved or copied runs keep their identity)",
+    "train.progress": "the progress bar only; nothing of the run depends on it",
+}
+"""The keys the identity leaves out, each with the reason. Everything else is in it, also the
+keys that only change how fast a run goes (``train.torch_threads``, ``algo.vec_env``: thread
+count and process layout may change float rounding) and ``train.checkpoint_every`` (a resumed
+run restarts its environments at a checkpoint, so it decides the result after an interruption)."""
+HASH_CHARS = 8
+"""Hex digits of the SHA-256 in the folder name (32 bits: a collision needs ~65 000 configs in
+one experiment, and is refused, never merged: see ``wam.run``)."""
+CONFIG_FILE = "config.yaml"
+
+
+def _plain(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
+    node = cfg if isinstance(cfg, DictConfig) else OmegaConf.create(dict(cfg))
+    out = OmegaConf.to_container(node, resolve=True)
+    assert isinstance(out, dict)
+    return {str(k): v for k, v in out.items()}
+
+
+def _drop(tree: dict[str, Any], dotted: str) -> None:
+    *parents, leaf = dotted.split(".")
+    node: Any = tree
+    for part in parents:
+        node = node.get(part) if isinstance(node, dict) else None
+    if isinstance(node, dict):
+        node.pop(leaf, None)
+
+
+def _get(tree: Mapping[str, Any], dotted: str) -> Any:
+    node: Any = tree
+    for part in dotted.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def normalised(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
+    """The config with every schema key (legacy values for keys older runs lack), as plain data.
+
+    Args:
+        cfg: a composed config or a run's saved ``config.yaml`` (any age).
+
+    Returns:
+        The full tree, ``EXCLUDED`` keys included.
+
+    Raises:
+        omegaconf.errors.OmegaConfBaseException: a key outside the schema or a value of the
+            wrong type.
+    """
+    saved = OmegaConf.create(_plain(cfg))
+    for key, value in ADDED_KEYS.items():
+        if OmegaConf.select(saved, key) is None:
+            OmegaConf.update(saved, key, value)
+    saved.seed = 0 if OmegaConf.select(saved, "seed") is None else saved.seed
+    merged = OmegaConf.merge(OmegaConf.structured(Config), saved)
+    return _plain(merged)
+
+
+def identity(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
+    """The canonical config a run is identified by (see the module docstring)."""
+    tree = normalised(cfg)
+    for key in EXCLUDED:
+        _drop(tree, key)
+    for key, legacy in ADDED_KEYS.items():
+        if _get(tree, key) == legacy:
+            _drop(tree, key)
+    return tree
+
+
+def config_hash(cfg: DictConfig | Mapping[str, Any]) -> str:
+    """The first ``HASH_CHARS`` hex digits of the SHA-256 of ``identity(cfg)`` as sorted JSON."""
+    text = json.dumps(identity(cfg), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:HASH_CHARS]
+
+
+def prefix(cfg: DictConfig | Mapping[str, Any]) -> str:
+    """The readable part of the folder name: ``<scenario>-<body>-<obs>-sigma<σ>``."""
+    tree = normalised(cfg)
+    return (f"{tree['scenario']['name']}-{tree['body']['name']}-{tree['obs']['name']}"
+            f"-sigma{float(tree['noise']['sigma'])}")
+
+
+def run_name(cfg: DictConfig | Mapping[str, Any]) -> str:
+    """The config folder's name: ``<prefix>-<hash>``, e.g. ``upright-standard-wl-sigma0.0-1a2b3c4d``."""
+    return f"{prefix(cfg)}-{config_hash(cfg)}"
+
+
+def group_name(cfg: DictConfig | Mapping[str, Any]) -> str:
+    """The config of a run as the report names it: ``<experiment>/<run_name>``."""
+    return f"{_plain(cfg).get('experiment', '')}/{run_name(cfg)}"
+
+
+def run_dir_of(cfg: DictConfig) -> Path:
+    """The folder of a validated config: ``<runs_root>/<experiment>/<run_name>/seed=<n>``."""
+    return Path(cfg.runs_root) / str(cfg.experiment) / run_name(cfg) / f"seed={int(cfg.seed)}"
+
+
+def _flat(tree: Mapping[str, Any], prefix_: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        if isinstance(value, Mapping):
+            out.update(_flat(value, f"{prefix_}{key}."))
+        else:
+            out[f"{prefix_}{key}"] = value
+    return out
+
+
+def _text(value: Any) -> str:
+    return json.dumps(value, separators=(",", ":")) if isinstance(value, list) else str(value)
+
+
+def differences(cfg: DictConfig | Mapping[str, Any]) -> list[str]:
+    """``key=value`` of every identity key whose value is not the schema's default."""
+    default = _flat(identity(OmegaConf.structured(Config)))
+    return [f"{k}={_text(v)}" for k, v in _flat(identity(cfg)).items()
+            if k not in default or default[k] != v]
+
+
+def header(cfg: DictConfig | Mapping[str, Any], overrides: list[str] | None = None) -> str:
+    """The comment lines at the top of a run's ``config.yaml``: its identity, the overrides it
+    was started with (when known) and every key that differs from the schema's defaults."""
+    lines = [f"# run {run_name(cfg)}: identity = the SHA-256 of this config without "
+             f"{', '.join(EXCLUDED)} (wam/runs/identity.py)"]
+    if overrides is not None:
+        lines.append(f"# overrides: {' '.join(overrides) or '(none)'}")
+    lines += textwrap.wrap(f"differs from the defaults: {' '.join(differences(cfg)) or '(nothing)'}",
+                           width=98, initial_indent="# ", subsequent_indent="#   ",
+                           break_long_words=False, break_on_hyphens=False)
+    return "\n".join(lines) + "\n"
+
+
+def config_text(cfg: DictConfig, overrides: list[str] | None = None) -> str:
+    """A new run's ``config.yaml``: ``header`` then the resolved config."""
+    return header(cfg, overrides) + OmegaConf.to_yaml(cfg, resolve=True)
