@@ -23,13 +23,13 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from wam.agents.manifest import resolve_policy
 from wam.deploy import HoldingController
 from wam.deploy.__main__ import serve
 from wam.envs.holding import HoldingEnv
 from wam.sim.baxter import ARM_JOINTS, TORSO_HEIGHT
 
-POLICY = Path(__file__).resolve().parents[1] / "reports" / "runs" / "ablation" / \
-    "upright-standard-wl-sigma0.0" / "seed=0"
+POLICY = resolve_policy("upright-paper-wl")
 
 
 def request_lines(n: int) -> bytes:

@@ -20,13 +20,15 @@ import numpy as np
 import torch as th
 
 from wam.agents.factory import env_kwargs
+from wam.agents.manifest import resolve_policy
 from wam.config import load_run_config
 from wam.deploy import HoldingController
 from wam.deploy.export import export_onnx
 from wam.envs.holding import HoldingEnv
 from wam.sim.baxter import TORSO_HEIGHT
 
-DEFAULT_POLICY = "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0"
+DEFAULT_POLICY = "upright-paper-wl"
+"""A shipped policy's name (``reports/policies.json``) or a run folder."""
 
 
 def record_inputs(run: Path, episodes: int) -> list[list[tuple[np.ndarray, dict]]]:
@@ -73,7 +75,7 @@ def _line(name: str, times: list[float]) -> str:
 def run(iterations: int = 20, policy: str | Path = DEFAULT_POLICY, n_episodes: int = 5) -> None:
     """Record episodes, export the policy, time both back ends over ``iterations`` passes."""
     th.set_num_threads(1)
-    run_dir = Path(policy)
+    run_dir = resolve_policy(policy)
     n_episodes = n_episodes if iterations > 1 else 1
     episodes = record_inputs(run_dir, n_episodes)
     with tempfile.TemporaryDirectory() as tmp:

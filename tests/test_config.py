@@ -22,9 +22,9 @@ from wam.config import (
     body_params,
     load_run_config,
     register_configs,
-    run_name,
     validate,
 )
+from wam.runs.identity import config_hash, run_dir_of, run_name
 from wam.sim.humanoid import PRESETS
 
 if TYPE_CHECKING:
@@ -208,11 +208,10 @@ def test_validate_rejects_a_torso_wider_than_the_shoulders(compose_cfg) -> None:
     ],
 )
 def test_run_name_and_run_dir(compose_cfg, overrides: list[str], expected: str) -> None:
-    from wam.run import run_dir_of
-
     cfg = validate(compose_cfg("runs_root=/somewhere", "experiment=exp", *overrides))
-    assert run_name(cfg) == expected.split("/")[0]
-    assert run_dir_of(cfg) == Path("/somewhere/exp") / expected
+    prefix, seed = expected.split("/")
+    assert run_name(cfg) == f"{prefix}-{config_hash(cfg)}"
+    assert run_dir_of(cfg) == Path("/somewhere/exp") / run_name(cfg) / seed
 
 
 # --- bad values at the command line ------------------------------------------------------------
@@ -271,18 +270,21 @@ def test_unknown_option_fails_in_hydra_without_traceback(cli: Cli, tmp_path: Pat
 
 
 def test_sweep_runs_all_and_rerun_skips_all(cli: Cli, tiny_args: tuple[str, ...],
-                                            tmp_path: Path) -> None:
+                                            tmp_path: Path, compose_cfg) -> None:
     args = ("-m", "obs=wl,w", "seed=0-1", f"runs_root={tmp_path}", *tiny_args)
     first = cli("run", *args, timeout=600)
     assert first.returncode == 0, first.stderr
-    runs = {(obs, seed): tmp_path / "default" / f"upright-standard-{obs}-sigma0.0" / f"seed={seed}"
+    runs = {(obs, seed): run_dir_of(validate(compose_cfg(*args[3:], f"obs={obs}", f"seed={seed}")))
             for obs in ("wl", "w") for seed in (0, 1)}
+    assert len({run.parent for run in runs.values()}) == 2  # one config folder per obs
     summaries = sorted(p.parent for p in tmp_path.rglob("summary.json"))
     assert summaries == sorted(runs.values())
     stamps = {}
     for (obs, seed), run in runs.items():
         config = OmegaConf.load(run / "config.yaml")
         assert config.obs.name == obs and config.seed == seed and type(config.seed) is int
+        overrides = (run / "config.yaml").read_text().splitlines()[1]
+        assert overrides.startswith("# overrides: ") and f"obs={obs}" in overrides.split()
         summary_path = run / "summary.json"
         summary = json.loads(summary_path.read_text())
         assert (summary["obs"], summary["seed"], summary["episodes"]) == (obs, seed, 32)

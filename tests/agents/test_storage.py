@@ -38,12 +38,13 @@ from wam.agents.storage import (
     write_manifest,
 )
 from wam.config import load_run_config
+from wam.runs.folders import find_run
 
 if TYPE_CHECKING:
     from conftest import Cli, TinyRun
 
 REPO = Path(__file__).resolve().parents[2]
-SHIPPED = REPO / "reports" / "runs" / "ablation" / "upright-standard-wl-sigma0.0" / "seed=0"
+SHIPPED = resolve_policy("upright-paper-wl")
 RUN_FILES = ("config.yaml", "summary.json", "final_model.zip")
 
 
@@ -311,10 +312,12 @@ def test_checkpoint_timesteps(state: dict, ok: bool) -> None:
 
 def test_committed_manifest_pins_the_shipped_policies() -> None:
     records = read_manifest(REPO / "reports" / "policies.json")
-    assert {r["run_dir"] for r in records} == {
-        "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0",
-        "reports/runs/horizontal/horizontal-standard-wl-sigma0.0/seed=0",
-        "reports/runs/wide/upright-standard-wl-sigma0.0/seed=0"}
+    where = {"upright-paper-wl": {"experiment": "ablation", "obs.name": "wl", "seed": 0},
+             "horizontal-paper-wl": {"experiment": "horizontal", "seed": 0},
+             "upright-wide-wl": {"experiment": "wide", "obs.name": "wl", "seed": 0}}
+    assert {r["name"]: r["run_dir"] for r in records} == {
+        name: find_run(REPO / "reports" / "runs", w).relative_to(REPO).as_posix()
+        for name, w in where.items()}
     assert {r["name"] for r in records} == {"upright-paper-wl", "horizontal-paper-wl",
                                             "upright-wide-wl"}
     assert check_manifest(REPO / "reports" / "policies.json", REPO,
