@@ -2,15 +2,28 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
 
 from wam import reproduce
+from wam.runs.folders import find_run
+
+PUBLISHED = Path(__file__).resolve().parents[1] / "reports" / "runs"
+
+
+def _runs(runs: Path) -> Path:
+    """The committed runs' configs and summaries (no models, logs or evaluations) in ``runs``:
+    what the chain finds after training, named by the configs' hashes."""
+    shutil.copytree(PUBLISHED, runs, ignore=shutil.ignore_patterns(
+        "eval", "*.zip", "*.csv"))
+    return runs
 
 
 def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path) -> list[list[str]]:
     """The argument lists the chain would run, in order (nothing is run or published)."""
+    _runs(tmp_path / "runs")
     calls: list[list[str]] = []
     monkeypatch.setattr(reproduce, "_run", lambda stage, args, timings: calls.append(args))
     monkeypatch.setattr(reproduce, "publish", lambda runs, dest: None)
@@ -24,7 +37,7 @@ def test_chain_lifts_at_the_default_and_at_full_weight(
     monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path
 ) -> None:
     transports = [a for a in _stages(monkeypatch, preset, tmp_path) if a[1] == "wam.transport"]
-    run_dir = f"run_dir='{tmp_path / 'runs' / reproduce.EVAL_RUNS[0]}'"
+    run_dir = f"run_dir='{find_run(tmp_path / 'runs', reproduce.EVAL_RUNS[0])}'"
     smoke = reproduce.SMOKE_TRANSPORT if preset == "smoke" else []
     assert transports == [
         ["-m", "wam.transport", run_dir, "task=drag", *smoke],
@@ -54,64 +67,64 @@ def test_compare_ignores_transport_rows() -> None:
 
 
 def test_publish_copies_only_the_chains_experiments(tmp_path: Path) -> None:
-    runs, dest = tmp_path / "runs", tmp_path / "published"
-    for rel in ("ablation/upright-standard-wl-sigma0.0/seed=0",
-                "horizontal/horizontal-standard-wl-sigma0.0/seed=0",
-                "my_experiment/upright-standard-wl-sigma0.0/seed=0",
-                ".sweeps/ablation/0"):
-        (runs / rel).mkdir(parents=True)
-        (runs / rel / "summary.json").write_text("{}")
-        (runs / rel / "config.yaml").write_text("seed: 0\n")
-    evaluated = runs / "ablation/upright-standard-wl-sigma0.0/seed=0"
-    (evaluated / "eval").mkdir()
-    (evaluated / "eval" / "success.csv").write_text("x\n")
-    (evaluated / "final_model.zip").write_bytes(b"zip")
-    (evaluated / "checkpoints").mkdir()
+    runs, dest = _runs(tmp_path / "runs"), tmp_path / "published"
+    shipped = find_run(runs, reproduce.EVAL_RUNS[0])
+    other = runs / "my_experiment" / "x" / "seed=0"
+    shutil.copytree(shipped, other)
+    (other / "config.yaml").write_text((other / "config.yaml").read_text().replace(
+        "experiment: ablation", "experiment: my_experiment"))
+    shutil.copytree(shipped, runs / ".sweeps" / "ablation" / "0")
+    (shipped / "eval").mkdir()
+    (shipped / "eval" / "success.csv").write_text("x\n")
+    (shipped / "final_model.zip").write_bytes(b"zip")
+    (shipped / "checkpoints").mkdir()
     (dest / "stale").mkdir(parents=True)
     reproduce.publish(runs, dest)
-    published = sorted(str(p.parent.relative_to(dest)) for p in dest.rglob("summary.json"))
-    assert published == ["ablation/upright-standard-wl-sigma0.0/seed=0",
-                         "horizontal/horizontal-standard-wl-sigma0.0/seed=0"]
-    copied = dest / "ablation/upright-standard-wl-sigma0.0/seed=0"
+    published = sorted(p.parent.relative_to(dest) for p in dest.rglob("summary.json"))
+    assert published == sorted(p.parent.relative_to(PUBLISHED)
+                               for p in PUBLISHED.rglob("summary.json"))
+    copied = dest / shipped.relative_to(runs)
     assert (copied / "final_model.zip").is_file() and (copied / "eval" / "success.csv").is_file()
     assert not (copied / "checkpoints").exists() and not (dest / "stale").exists()
-    assert not (dest / "horizontal/horizontal-standard-wl-sigma0.0/seed=0/final_model.zip").exists()
+    assert sorted(p.parent for p in dest.rglob("final_model.zip")) == [copied]
 
 
-def test_publish_ships_policies_of_the_shipped_runs_only(tmp_path: Path) -> None:
-    runs, dest = tmp_path / "runs", tmp_path / "published"
-    for seed in (0, 1):
-        rel = f"wide/upright-standard-wl-sigma0.0/seed={seed}"
-        (runs / rel / "eval").mkdir(parents=True)
-        (runs / rel / "summary.json").write_text("{}")
-        (runs / rel / "final_model.zip").write_bytes(b"zip")
-    reproduce.publish(runs, dest)
-    assert (dest / "wide/upright-standard-wl-sigma0.0/seed=0/final_model.zip").is_file()
-    assert not (dest / "wide/upright-standard-wl-sigma0.0/seed=1/final_model.zip").exists()
-    assert (dest / "wide/upright-standard-wl-sigma0.0/seed=1/eval").is_dir()
+def test_shipped_runs_are_found_by_config_whatever_their_hash(tmp_path: Path) -> None:
+    """Smoke overrides change every folder's hash; the chain still finds its shipped runs."""
+    runs = _runs(tmp_path / "runs")
+    for config in runs.rglob("config.yaml"):
+        config.write_text(config.read_text().replace("episodes: 2000", "episodes: 32"))
+    found = reproduce.shipped_runs(runs)
+    assert [p.relative_to(runs).parts[0] for p in found] == ["ablation", "horizontal", "wide"]
+    shutil.rmtree(found[2].parent)
+    with pytest.raises(SystemExit, match=r"a shipped run: 0 complete runs with experiment=wide"):
+        reproduce.shipped_runs(runs)
 
 
 def test_evaluation_args_per_run(tmp_path: Path) -> None:
     """Shipped runs every protocol (upright: with the grid); wide runs Table II, noise and the
     grid; paper runs Table II and the grid; controls only for seed 0; horizontal no grid."""
+    runs = _runs(tmp_path / "runs")
     args = reproduce.evaluation_args
-    assert args("horizontal/horizontal-standard-wl-sigma0.0/seed=0") == []
-    assert "pictures" in args("ablation/upright-standard-wl-sigma0.0/seed=0")[0]
-    assert args("wide/upright-standard-pos-sigma0.0/seed=0") == [
+    run = {(e, o, s): find_run(runs, {"experiment": e, "obs.name": o, "seed": s})
+           for e, o, s in (("horizontal", "wl", 0), ("ablation", "wl", 0), ("wide", "pos", 0),
+                           ("ablation", "w", 3))}
+    assert args(run["horizontal", "wl", 0], True) == []
+    assert "pictures" in args(run["ablation", "wl", 0], True)[0]
+    assert args(run["wide", "pos", 0], False) == [
         "protocols=[success,floating,noise,generalization]",
         f"generalization.control_episodes={reproduce.CONTROL_EPISODES}"]
-    assert args("ablation/upright-standard-w-sigma0.0/seed=3") == [
+    assert args(run["ablation", "w", 3], False) == [
         "protocols=[success,floating,generalization]", "generalization.control_episodes=0"]
-    for rel in ("ablation/upright-standard-w-sigma0.0/seed=3", "wide/x/seed=1", ".sweeps/wide/0"):
-        (tmp_path / rel).mkdir(parents=True)
-        (tmp_path / rel / "summary.json").write_text("{}")
-    order = reproduce.evaluated_runs(tmp_path)
-    assert order[:3] == list(reproduce.EVAL_RUNS)
-    assert order[3:] == ["ablation/upright-standard-w-sigma0.0/seed=3", "wide/x/seed=1"]
+    order = reproduce.evaluated_runs(runs)
+    assert order[:3] == reproduce.shipped_runs(runs)
+    assert len(order) == 3 + 15 + 12 - 2 and run["ablation", "w", 3] in order[3:]
+    assert not any("horizontal" in p.parts for p in order[3:])
 
 
 def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatch,
                                                   tmp_path: Path) -> None:
+    _runs(tmp_path / "runs")
     commits = iter(["abc1234", "abc1234+dirty"])
     written: dict[str, dict] = {}
     monkeypatch.setattr(reproduce, "git_commit", lambda: next(commits))

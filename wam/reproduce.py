@@ -29,16 +29,19 @@ from pathlib import Path
 
 from wam.files import atomic_write_json
 from wam.provenance import git_commit, machine
+from wam.runs.folders import find_run, matching_runs, read_config
 
 ROOT = Path(__file__).resolve().parent.parent
 REPORTS = ROOT / "reports"
 PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
 """SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
-EVAL_RUNS = ("ablation/upright-standard-wl-sigma0.0/seed=0",
-             "horizontal/horizontal-standard-wl-sigma0.0/seed=0",
-             "wide/upright-standard-wl-sigma0.0/seed=0")
-"""The shipped policies: every protocol, and their ``final_model.zip`` is published."""
+EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
+             {"experiment": "horizontal", "obs.name": "wl", "seed": 0},
+             {"experiment": "wide", "obs.name": "wl", "seed": 0})
+"""The shipped policies, found by their configs (``wam.runs.folders.find_run``; never by folder
+names, which hold the config's hash): every protocol, and their ``final_model.zip`` is
+published."""
 EXPERIMENTS = ("ablation", "horizontal", "wide")
 """The experiments the chain trains (``sweeps/ablation.yaml``, ``horizontal.yaml``,
 ``wide.yaml``)."""
@@ -72,17 +75,29 @@ def _run(stage: str, args: list[str], timings: dict[str, float]) -> None:
         raise SystemExit(f"[reproduce] stage {stage!r} failed with exit code {result.returncode}")
 
 
+def shipped_runs(runs: Path) -> list[Path]:
+    """The run folders of ``EVAL_RUNS`` below ``runs`` (``SystemExit`` with one line if one is
+    missing or ambiguous)."""
+    try:
+        return [find_run(runs, where) for where in EVAL_RUNS]
+    except LookupError as err:
+        raise SystemExit(f"[reproduce] error: a shipped run: {err}") from None
+
+
+def experiment_runs(runs: Path, experiments: tuple[str, ...]) -> list[Path]:
+    """The complete runs below ``runs`` whose config's experiment is one of ``experiments``."""
+    return [run for run in matching_runs(runs, {})
+            if read_config(run).get("experiment") in experiments]
+
+
 def publish(runs: Path, dest: Path) -> None:
     """Copy the compact results of every complete run of the chain's experiments
     (``EXPERIMENTS``, not other runs that share ``runs``) into ``dest`` (policies only for
     ``EVAL_RUNS``, which ``--check`` re-evaluates), replacing what was there."""
     tmp = dest.with_name(dest.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
-    summaries = sorted(s for exp in EXPERIMENTS for s in (runs / exp).rglob("summary.json"))
-    for summary in summaries:
-        run = summary.parent
-        if ".sweeps" in run.parts:
-            continue
+    shipped = set(shipped_runs(runs))
+    for run in experiment_runs(runs, EXPERIMENTS):
         out = tmp / run.relative_to(runs)
         out.mkdir(parents=True)
         for name in RUN_FILES:
@@ -90,7 +105,7 @@ def publish(runs: Path, dest: Path) -> None:
                 shutil.copy2(run / name, out / name)
         if (run / "eval").exists():
             shutil.copytree(run / "eval", out / "eval")
-        if run.relative_to(runs).as_posix() in EVAL_RUNS and (run / "final_model.zip").exists():
+        if run in shipped and (run / "final_model.zip").exists():
             shutil.copy2(run / "final_model.zip", out / "final_model.zip")
     shutil.rmtree(dest, ignore_errors=True)
     tmp.rename(dest)
@@ -109,11 +124,12 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
     _run("train wide", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", "wide",
                         "-m", *extra], timings)
     eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
-    for rel in evaluated_runs(runs):
-        stage = "evaluate" if rel in EVAL_RUNS else "evaluate grid"
-        _run(stage, ["-m", "wam.evaluate", f"run_dir='{runs / rel}'", *evaluation_args(rel),
-                     *eval_extra], timings)
-    for stage, args in transport_stages(preset, runs / EVAL_RUNS[0]):
+    shipped = shipped_runs(runs)
+    for run in evaluated_runs(runs):
+        stage = "evaluate" if run in shipped else "evaluate grid"
+        _run(stage, ["-m", "wam.evaluate", f"run_dir='{run}'",
+                     *evaluation_args(run, run in shipped), *eval_extra], timings)
+    for stage, args in transport_stages(preset, shipped[0]):
         _run(stage, args, timings)
     _run("calibrate", ["-m", "wam.calibrate", "--out", str(out)], timings)
     report_runs = runs
@@ -130,24 +146,25 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
     return timings
 
 
-def evaluated_runs(runs: Path) -> list[str]:
-    """The chain's runs to evaluate (relative to ``runs``): the shipped ones, then every
-    complete run of ``GRID_EXPERIMENTS``."""
-    grid = sorted(s.parent.relative_to(runs).as_posix() for exp in GRID_EXPERIMENTS
-                  for s in (runs / exp).rglob("summary.json") if ".sweeps" not in s.parts)
-    return [*EVAL_RUNS, *(rel for rel in grid if rel not in EVAL_RUNS)]
+def evaluated_runs(runs: Path) -> list[Path]:
+    """The chain's runs to evaluate: the shipped ones, then every complete run of
+    ``GRID_EXPERIMENTS`` (by their configs' experiment)."""
+    shipped = shipped_runs(runs)
+    grid = experiment_runs(runs, GRID_EXPERIMENTS)
+    return [*shipped, *(run for run in grid if run not in shipped)]
 
 
-def evaluation_args(rel: str) -> list[str]:
-    """The protocols of a run of the chain (``rel``: experiment/run/seed=n): the shipped
-    policies every protocol (upright ones the grid too); the ``wide`` runs Table II, floating,
-    noise and the grid; the paper-protocol runs Table II, floating and the grid; the controls
-    for seed 0."""
-    experiment, seed = rel.split("/")[0], rel.rsplit("=", 1)[-1]
-    controls = [f"generalization.control_episodes={CONTROL_EPISODES if seed == '0' else 0}"]
+def evaluation_args(run_dir: Path, shipped: bool) -> list[str]:
+    """The protocols of a run of the chain (its experiment and seed read from its config): the
+    shipped policies every protocol (upright ones the grid too); the ``wide`` runs Table II,
+    floating, noise and the grid; the paper-protocol runs Table II, floating and the grid; the
+    controls for seed 0."""
+    config = read_config(run_dir)
+    experiment, seed = config.get("experiment"), int(config.get("seed", 0))
+    controls = [f"generalization.control_episodes={CONTROL_EPISODES if seed == 0 else 0}"]
     if experiment == "horizontal":
         return []
-    if rel in EVAL_RUNS:
+    if shipped:
         return ["protocols=[success,floating,noise,pictures,generalization]", *controls]
     if experiment == "wide":
         return ["protocols=[success,floating,noise,generalization]", *controls]
@@ -180,11 +197,11 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
             print(f"error: shipped policy does not match {shown}: "
                   f"{problems[0]}{more}", file=sys.stderr)
             return 2
-        for rel in EVAL_RUNS:
-            if (runs / rel / "final_model.zip").exists():
-                shutil.rmtree(runs / rel / "eval", ignore_errors=True)
-                _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{runs / rel}'",
-                                  *evaluation_args(rel)], timings)
+        for run in shipped_runs(runs):
+            if (run / "final_model.zip").exists():
+                shutil.rmtree(run / "eval", ignore_errors=True)
+                _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{run}'",
+                                  *evaluation_args(run, True)], timings)
         _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
              timings)
         fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())

@@ -55,7 +55,9 @@ def matching_runs(root: str | Path, where: Mapping[str, Any]) -> Iterator[Path]:
     for run in run_folders(root):
         if not (run / "summary.json").is_file():
             continue
-        tree = normalised(read_config(run))
+        tree = read_config(run)
+        if any(_lookup(tree, k) is None for k in where):  # an old config: legacy values
+            tree = normalised(tree)
         if all(_lookup(tree, k) == v for k, v in where.items()):
             yield run
 
