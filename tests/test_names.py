@@ -13,7 +13,7 @@ from wam import calibrate, config
 from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
 from wam.envs import ENV_IDS, holding, representation
 from wam.envs.reward import RewardParams
-from wam.report import figures, tables
+from wam.report import figures, tables, transport_stats
 from wam.sim.humanoid import PRESETS
 from wam.sim.scene import DEFAULT_PLACEMENTS, SCENARIOS
 from wam.sim.transport import CSV_COLUMNS, TASKS
@@ -47,4 +47,4 @@ def test_csv_columns_read_are_the_columns_written() -> None:
     assert collect_module.TRANSPORT_COLUMNS == list(CSV_COLUMNS)
     assert collect_module.OUTCOME_FIELDS == EPISODE_FIELDS[:len(collect_module.OUTCOME_FIELDS)]
     assert collect_module.EVAL_FIELDS is EVAL_FIELDS
-    assert tables.TRANSPORT_TASKS == TASKS
+    assert transport_stats.TRANSPORT_TASKS == TASKS

@@ -17,9 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 import pytest
-from omegaconf import OmegaConf
-
 from conftest import printed_run_dir
+from omegaconf import OmegaConf
 
 if TYPE_CHECKING:
     from conftest import Cli, TinyRun

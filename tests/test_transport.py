@@ -16,7 +16,7 @@ import pytest
 
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import ScriptedHold
-from wam.report.collect import TRANSPORT_FRAMES
+from wam.report.evalfiles import TRANSPORT_FRAMES
 from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams

@@ -18,11 +18,11 @@ pytest.importorskip("onnxruntime")
 
 
 from wam.agents.factory import env_kwargs  # noqa: E402
+from wam.agents.manifest import resolve_policy  # noqa: E402
 from wam.config import load_run_config  # noqa: E402
 from wam.deploy import HoldingController  # noqa: E402
 from wam.deploy.__main__ import main as deploy_main  # noqa: E402
 from wam.deploy.export import export_actor, export_onnx  # noqa: E402
-from wam.agents.manifest import resolve_policy  # noqa: E402
 from wam.deploy.onnx_policy import FORMAT, METADATA_KEY, OnnxPolicy, parse_metadata  # noqa: E402
 from wam.envs.holding import HoldingEnv  # noqa: E402
 from wam.sim.baxter import TORSO_HEIGHT  # noqa: E402

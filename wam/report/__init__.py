@@ -4,31 +4,20 @@ Typical use is the CLI ``python -m wam.report --runs runs --out reports``; the f
 re-exported for notebooks and tests.
 """
 
-from .collect import (
-    Collection,
-    collect,
-    failed_runs,
-    load_holds,
-    load_matrices,
-    missing_runs,
-    primary_eval_dir,
-    transport_frames,
-)
+from .collect import Collection, collect, failed_runs, missing_runs
+from .evalfiles import load_holds, load_matrices, primary_eval_dir, transport_frames
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
 from .paper import load_paper_reference
+from .results import parse_seeds, results_dict
 from .tables import (
     noise_curves,
     online_curves,
-    parse_seeds,
-    results_dict,
     reward_curves,
     smooth,
     success_table,
     t_interval,
-    transport_label,
-    transport_results,
-    transport_table,
 )
+from .transport_stats import transport_label, transport_results, transport_table
 from .write import write_report
 
 __all__ = [

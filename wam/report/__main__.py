@@ -21,7 +21,8 @@ from typing import Any, NoReturn
 from wam.provenance import git_commit
 
 from .collect import collect
-from .tables import OBS_ORDER, parse_seeds
+from .results import parse_seeds
+from .tables import OBS_ORDER
 from .write import write_report
 
 RUN_FIRST = "python -m wam.run -m obs=wl,w,pos seed=0-4"

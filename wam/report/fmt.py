@@ -59,3 +59,11 @@ def text(x: Any) -> str:
 def unique(values: pd.Series) -> str:
     """The distinct non-missing values, sorted and comma-separated (``n/a`` when none)."""
     return ", ".join(sorted({str(v) for v in values.dropna()})) or "n/a"
+
+
+def json_num(x: Any) -> float | None:
+    """JSON-safe float: NaN/inf/None become None."""
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None

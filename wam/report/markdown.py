@@ -50,7 +50,7 @@ def transport_markdown(table: pd.DataFrame) -> str:
     a lift names its self-support.
 
     Args:
-        table: ``tables.transport_table``.
+        table: ``transport_stats.transport_table``.
 
     Returns:
         The table, ending with a newline.

@@ -21,7 +21,8 @@ from typing import Any
 from . import fmt, generalization, markdown, sentences, targets, videos
 from .collect import Collection, failed_runs
 from .paper import PaperReference
-from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table, transport_table
+from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table
+from .transport_stats import transport_table
 
 TEMPLATE = Path(__file__).resolve().parent / "readme.md.tmpl"
 TRANSPORT_COMMAND = "python -m wam.transport run_dir=... task=drag"
@@ -42,7 +43,7 @@ class Context:
         eval_dir: the evaluation folder the pictures come from (None without one).
         matrices: its ``matrices.npz`` arrays (None without).
         holds: its ``holds.json`` (None without).
-        frames: transport frames per task (``collect.transport_frames``).
+        frames: transport frames per task (``evalfiles.transport_frames``).
         videos: episode GIFs to embed, name → link relative to the report.
     """
 

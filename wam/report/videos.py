@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .collect import Collection, primary_eval_dir
+from .collect import Collection
+from .evalfiles import primary_eval_dir
 
 PREFIX = "video_"
 

@@ -23,18 +23,15 @@ from matplotlib.figure import Figure
 from wam.files import atomic_write_bytes
 
 from . import generalization, videos
-from .collect import (
-    Collection,
-    load_holds,
-    load_matrices,
-    primary_eval_dir,
-    transport_frames,
-)
+from .collect import Collection
+from .evalfiles import load_holds, load_matrices, primary_eval_dir, transport_frames
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
 from .markdown import success_markdown, transport_markdown
 from .paper import PaperReference, load_paper_reference
 from .readme import Context, build_readme
-from .tables import OBS_ORDER, results_dict, select_runs, success_table, transport_table
+from .results import results_dict
+from .tables import OBS_ORDER, select_runs, success_table
+from .transport_stats import transport_table
 
 DPI = 200
 FIGURE_FILES = (

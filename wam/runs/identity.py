@@ -118,7 +118,7 @@ def prefix(cfg: DictConfig | Mapping[str, Any]) -> str:
 
 
 def run_name(cfg: DictConfig | Mapping[str, Any]) -> str:
-    """The config folder's name: ``<prefix>-<hash>``, e.g. ``upright-standard-wl-sigma0.0-1a2b3c4d``."""
+    """The config folder's name ``<prefix>-<hash>``: ``upright-standard-wl-sigma0.0-1a2b3c4d``."""
     return f"{prefix(cfg)}-{config_hash(cfg)}"
 
 
@@ -160,8 +160,8 @@ def header(cfg: DictConfig | Mapping[str, Any], overrides: list[str] | None = No
              f"{', '.join(EXCLUDED)} (wam/runs/identity.py)"]
     if overrides is not None:
         lines.append(f"# overrides: {' '.join(overrides) or '(none)'}")
-    lines += textwrap.wrap(f"differs from the defaults: {' '.join(differences(cfg)) or '(nothing)'}",
-                           width=98, initial_indent="# ", subsequent_indent="#   ",
+    changed = " ".join(differences(cfg)) or "(nothing)"
+    lines += textwrap.wrap(f"differs from the defaults: {changed}", width=98, initial_indent="# ", subsequent_indent="#   ",
                            break_long_words=False, break_on_hyphens=False)
     return "\n".join(lines) + "\n"
 
