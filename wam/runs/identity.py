@@ -90,6 +90,7 @@ def normalised(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
             OmegaConf.update(saved, key, value)
     saved.seed = 0 if OmegaConf.select(saved, "seed") is None else saved.seed
     merged = OmegaConf.merge(OmegaConf.structured(Config), saved)
+    assert isinstance(merged, DictConfig)
     return _plain(merged)
 
 
@@ -161,7 +162,8 @@ def header(cfg: DictConfig | Mapping[str, Any], overrides: list[str] | None = No
     if overrides is not None:
         lines.append(f"# overrides: {' '.join(overrides) or '(none)'}")
     changed = " ".join(differences(cfg)) or "(nothing)"
-    lines += textwrap.wrap(f"differs from the defaults: {changed}", width=98, initial_indent="# ", subsequent_indent="#   ",
+    lines += textwrap.wrap(f"differs from the defaults: {changed}", width=98,
+                           initial_indent="# ", subsequent_indent="#   ",
                            break_long_words=False, break_on_hyphens=False)
     return "\n".join(lines) + "\n"
 
