@@ -1,16 +1,21 @@
 """Gather training/evaluation run directories into pandas frames.
 
-Layout: ``<root>/<experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/``. A run is complete only
-when ``summary.json`` exists and parses (it is written last by the trainer); incomplete runs appear
+A run is any folder with a ``config.yaml`` at any depth below the root (``runs``, one
+experiment's folder, one config's folder or one run; ``wam.runs.folders.run_folders``). What a
+run is comes from its ``config.yaml`` (and ``summary.json``), never from folder names: its
+``group`` is its config without the seed (``<experiment>/<run_name>``, ``wam.runs.identity``),
+its ``comparison`` the same without the observation mode. A run is complete only when
+``summary.json`` exists and parses (it is written last by the trainer); incomplete runs appear
 in ``Collection.runs`` but contribute no numbers to the other frames, so that partial runs never
 leak into the reported statistics.
 """
 
 from __future__ import annotations
 
+import copy
+import hashlib
 import json
 import math
-import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,14 +26,12 @@ import pandas as pd
 import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
+from wam.runs.folders import run_folders
+from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity
 from wam.sim.transport import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 
-RUN_NAME = re.compile(
-    r"^(?P<scenario>[^-]+)-(?P<body>[^-]+)-(?P<obs>[^-]+)-sigma(?P<sigma>[0-9]+(?:\.[0-9]+)?)$"
-)
-SEED_NAME = re.compile(r"^seed=(?P<seed>[0-9]+)$")
-
-RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed"]
+RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed", "group",
+               "comparison"]
 RUNS_COLUMNS = [
     *RUN_COLUMNS,
     "domain",
@@ -78,6 +81,8 @@ class Collection:
     noise: pd.DataFrame
     transport: pd.DataFrame = field(default_factory=lambda: _empty_transport())
     warnings: list[str] = field(default_factory=list)
+    shown_groups: dict[str, Any] = field(default_factory=dict)
+    """Set by ``groups.shown``: the config group of every curve, condition and task shown."""
 
     @property
     def complete_runs(self) -> pd.DataFrame:
@@ -125,20 +130,35 @@ def _float(value: Any) -> float:
     return out
 
 
+def _short_hash(tree: Any) -> str:
+    text = json.dumps(tree, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:HASH_CHARS]
+
+
+def config_groups(config: dict[str, Any]) -> tuple[str, str]:
+    """``(group, comparison)`` of a run's config: ``<experiment>/<run_name>`` (the config but the
+    seed) and the same without ``obs.name`` (the configs an observation ablation compares). A
+    config outside the schema (hand-made) is identified by the hash of its own text."""
+    experiment = str(config.get("experiment", ""))
+    try:
+        tree = identity(config)
+        group = group_name(config)
+    except Exception:  # noqa: BLE001 - any config is grouped; a foreign one by its own text
+        tree = {k: v for k, v in config.items() if k not in EXCLUDED}
+        group = f"{experiment}/config-{_short_hash(tree)}"
+    tree = copy.deepcopy(tree)
+    if isinstance(tree.get("obs"), dict):
+        tree["obs"].pop("name", None)
+    else:
+        tree.pop("obs", None)
+    return group, f"{experiment}/{_short_hash(tree)}"
+
+
 def _identity(run_dir: Path, root: Path) -> dict[str, Any]:
-    """Run identity from the directory names; refined by config.yaml / summary.json later."""
-    rel = run_dir.relative_to(root)
-    name = RUN_NAME.match(run_dir.parent.name)
-    seed = SEED_NAME.match(run_dir.name)
-    return {
-        "path": str(rel),
-        "experiment": rel.parts[0] if len(rel.parts) >= 3 else "",
-        "scenario": name["scenario"] if name else None,
-        "body": name["body"] if name else None,
-        "obs": name["obs"] if name else None,
-        "sigma": float(name["sigma"]) if name else math.nan,
-        "seed": int(seed["seed"]) if seed else -1,
-    }
+    """The run's place (relative to the root) and its group; the rest comes from its files."""
+    return {"path": str(run_dir.relative_to(root)), "experiment": "", "scenario": None,
+            "body": None, "obs": None, "sigma": math.nan, "seed": -1, "group": "",
+            "comparison": ""}
 
 
 def _read_run(
@@ -153,6 +173,8 @@ def _read_run(
     if config_path.exists():
         try:
             config = yaml.safe_load(config_path.read_text(encoding="utf-8")) or {}
+            row["group"], row["comparison"] = config_groups(config)
+            row["experiment"] = str(config.get("experiment", ""))
             for key, dotted in [
                 ("scenario", "scenario.name"),
                 ("body", "body.name"),
@@ -266,8 +288,8 @@ def _transport_frame(parts: list[tuple[dict, pd.DataFrame]]) -> pd.DataFrame:
 
 
 def find_run_dirs(runs_root: Path) -> list[Path]:
-    """All ``seed=<n>`` run directories under ``runs_root/<experiment>/<name>/``."""
-    return sorted(p for p in runs_root.glob("*/*/seed=*") if p.is_dir())
+    """Every run folder at ``runs_root`` or at any depth below it (a folder with config.yaml)."""
+    return run_folders(runs_root)
 
 
 def collect(runs_root: str | Path, experiment: str | None = None,
@@ -287,9 +309,9 @@ def collect(runs_root: str | Path, experiment: str | None = None,
         "transport": [],
     }
     for run_dir in find_run_dirs(root):
-        if experiment is not None and run_dir.relative_to(root).parts[0] != experiment:
-            continue
         row, frames = _read_run(run_dir, root, warnings)
+        if experiment is not None and row["experiment"] != experiment:
+            continue
         row["domain"] = row.get("domain") or "paper"
         if domain is not None and row["domain"] != domain:
             continue

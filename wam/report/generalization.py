@@ -1,9 +1,10 @@
 """The generalisation results of many runs: collect, aggregate over seeds, order, draw.
 
 Every run below a root that has ``eval/generalization.csv`` (``python -m wam.evaluate ...
-protocols=[generalization]``) contributes, grouped by what it was trained with — the
-representation (``obs``) and the training domain (``domain``), read from its ``config.yaml``,
-never from its folder name. Per condition and group: the mean ± s.d. over seeds of the
+protocols=[generalization]``) contributes, grouped by its config without the seed (``group``,
+read from its ``config.yaml``, never from its folder name) and shown by the representation
+(``obs``) and the training domain (``domain``); two configs of one obs and domain are two rows,
+``<obs> (<group>)``, never pooled. Per condition and group: the mean ± s.d. over seeds of the
 closed-loop success and of the two controls (open loop, shuffled; only runs that have them),
 and the gap closed − open. The ordering of the representations is a paired bootstrap over
 seeds of the mean closed-loop success over the grid.
@@ -20,10 +21,11 @@ import yaml
 
 from wam.files import atomic_path
 
+from .collect import config_groups
 from .tables import SUCCESS_THRESHOLD
 
-FRAME_COLUMNS = ["experiment", "obs", "domain", "seed", "condition", "kind", "feed", "episode",
-                 "final_linking", "success"]
+FRAME_COLUMNS = ["experiment", "group", "obs", "domain", "seed", "condition", "kind", "feed",
+                 "episode", "final_linking", "success"]
 OBS_LABELS = {"wl": "W+L", "w": "W", "pos": "P"}
 BOOTSTRAP_SEED = 0
 BOOTSTRAP_SAMPLES = 2000
@@ -40,19 +42,31 @@ def collect_generalization(root: Path) -> pd.DataFrame:
         cfg = yaml.safe_load((run / "config.yaml").read_text())
         frame = pd.read_csv(csv)
         frame["experiment"] = cfg.get("experiment", "")
+        frame["group"] = config_groups(cfg)[0]
         frame["obs"] = cfg["obs"]["name"]
         frame["domain"] = (cfg.get("domain") or {}).get("name", "paper")
         frame["seed"] = int(cfg["seed"])
         frames.append(frame)
     if not frames:
         return pd.DataFrame(columns=FRAME_COLUMNS)
-    return pd.concat(frames, ignore_index=True)[FRAME_COLUMNS]
+    return by_config(pd.concat(frames, ignore_index=True)[FRAME_COLUMNS], ["domain", "obs"])
+
+
+def by_config(frame: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """``frame`` with ``obs`` as ``<obs> (<group>)`` where two groups share the ``keys``."""
+    if frame.empty:
+        return frame
+    runs = frame.drop_duplicates("group")
+    shared = runs.groupby(keys)["group"].transform("count") > 1
+    renamed = dict(zip(runs["group"], runs["obs"].where(
+        ~shared, runs["obs"] + " (" + runs["group"] + ")"), strict=True))
+    return frame.assign(obs=frame["group"].map(renamed))
 
 
 def per_seed(frame: pd.DataFrame) -> pd.DataFrame:
     """Success (%) per run × condition × feed, with the closed-loop success on the control
     episodes' seeds (``closed_on_controls``) for the gaps."""
-    keys = ["domain", "obs", "seed", "condition", "kind"]
+    keys = ["domain", "obs", "group", "seed", "condition", "kind"]
     rows = []
     for key, g in frame.groupby(keys, sort=False):
         row: dict[str, Any] = dict(zip(keys, key, strict=True))
@@ -74,8 +88,9 @@ def generalization_table(frame: pd.DataFrame) -> pd.DataFrame:
     both controls and the gap closed − open; ``n`` seeds (and ``n_controls``)."""
     seeds = per_seed(frame)
     rows = []
-    for key, g in seeds.groupby(["condition", "kind", "domain", "obs"], sort=False):
-        row: dict[str, Any] = dict(zip(["condition", "kind", "domain", "obs"], key, strict=True))
+    keys = ["condition", "kind", "domain", "obs", "group"]
+    for key, g in seeds.groupby(keys, sort=False):
+        row: dict[str, Any] = dict(zip(keys, key, strict=True))
         row["n"] = len(g)
         for col in ("closed", "linking", "open", "shuffled", "gap_open", "gap_shuffled"):
             if col in g and g[col].notna().any():
@@ -188,7 +203,7 @@ def table2_by_seed(root: Path, domain: str) -> pd.DataFrame:
     condition (each over its 5 × 100 episodes), from ``eval/success.csv``."""
     from .collect import collect
 
-    success = collect(root, domain=domain).success
+    success = by_config(collect(root, domain=domain).success, ["obs"])
     if success.empty:
         return pd.DataFrame(columns=["obs", "seed", "condition", "success"])
     per = success.groupby(["obs", "seed", "condition"])["success"].mean().mul(100.0)
@@ -199,7 +214,7 @@ def noise_by_seed(root: Path, domain: str) -> pd.DataFrame:
     """Final Γ_U and success (%) per obs × seed × σ of the noise protocol (``eval/noise.csv``)."""
     from .collect import collect
 
-    noise = collect(root, domain=domain).noise
+    noise = by_config(collect(root, domain=domain).noise, ["obs"])
     if noise.empty:
         return pd.DataFrame(columns=["obs", "seed", "sigma", "linking", "success"])
     final = noise[noise["step"] == noise["step"].max()]

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import fmt, generalization, markdown, sentences, targets, videos
+from . import fmt, generalization, groups, markdown, sentences, targets, videos
 from .collect import Collection, failed_runs
 from .paper import PaperReference
 from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table
@@ -127,6 +127,62 @@ def _condition(ctx: Context) -> list[str]:
             f"training noise σ = {cond['sigma']}. Runs: {runs['found']} of {runs['expected']} "
             f"expected runs complete ({runs['complete_total']} complete run directories in "
             "total)."]
+
+
+def _shown(ctx: Context, key: str) -> Any:
+    return (ctx.results.get("groups") or {}).get(key)
+
+
+def _groups_of_runs(ctx: Context, run_dirs: list[Path]) -> list[str]:
+    """The groups of the given run folders (as collected)."""
+    runs = ctx.collection.runs
+    by_dir = {(ctx.collection.root / p).resolve(): g
+              for p, g in zip(runs["path"], runs["group"], strict=True)}
+    return [by_dir[d.resolve()] for d in run_dirs if d.resolve() in by_dir]
+
+
+@section("groups_training")
+def _groups_training(ctx: Context) -> list[str]:
+    return [groups.names(list((_shown(ctx, "training") or {}).values()))]
+
+
+@section("groups_noise")
+def _groups_noise(ctx: Context) -> list[str]:
+    return [groups.names([_shown(ctx, "noise") or ""])]
+
+
+@section("groups_success")
+def _groups_success(ctx: Context) -> list[str]:
+    by_condition = _shown(ctx, "success") or {}
+    shared = set(by_condition.values())
+    if len(shared) <= 1:
+        return [groups.names(list(shared))]
+    conditions: dict[str, list[str]] = {}
+    for condition, group in by_condition.items():
+        conditions.setdefault(group, []).append(condition)
+    return ["; ".join(f"{', '.join(c)}: {g}" for g, c in conditions.items())]
+
+
+@section("groups_transport")
+def _groups_transport(ctx: Context) -> list[str]:
+    return [groups.names(list((_shown(ctx, "transport") or {}).values()))]
+
+
+@section("groups_pictures")
+def _groups_pictures(ctx: Context) -> list[str]:
+    return [groups.names(_groups_of_runs(ctx, [ctx.eval_dir.parent] if ctx.eval_dir else []))]
+
+
+@section("groups_videos")
+def _groups_videos(ctx: Context) -> list[str]:
+    gifs = videos.episode_videos(ctx.collection).values()
+    return [groups.names(_groups_of_runs(ctx, [g.parent.parent.parent for g in gifs]))]
+
+
+@section("groups_generalization")
+def _groups_generalization(ctx: Context) -> list[str]:
+    grid = (ctx.results.get("generalization") or {}).get("grid", [])
+    return [groups.names([r["group"] for r in grid])]
 
 
 def _figure(ctx: Context, name: str, caption: str) -> list[str]:
@@ -275,7 +331,10 @@ def _targets(ctx: Context) -> list[str]:
 
 @section("missing")
 def _missing(ctx: Context) -> list[str]:
+    not_shown = _shown(ctx, "not_shown") or []
     missing = list(ctx.results["runs"]["missing"])
+    missing += [f"{g}: not shown (another config of a shown condition; report it with "
+                "`--runs` on its folder)" for g in not_shown]
     problems = missing + [f for f in failed_runs(ctx.collection)
                           if not any(f in m for m in missing)]
     problems += [f"warning: {w}" for w in ctx.collection.warnings]

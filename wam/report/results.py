@@ -14,6 +14,7 @@ import pandas as pd
 
 from .collect import Collection, missing_runs, sigma_key
 from .fmt import json_num as _num
+from .groups import shown
 from .paper import PaperReference, load_paper_reference
 from .tables import (
     CONDITIONS,
@@ -72,11 +73,14 @@ def results_dict(
     {obs: {...} or null}, ``transport`` {task label: {body: {n, self_support_pct,
     gamma_success_pct, held_pct, held_given_gamma_pct, corr_linking_held}}} (a lift per
     self-support, see :func:`transport_results`; tasks without data omitted, ``{}`` when none),
-    ``runs`` {expected, found, missing, incomplete}, ``null_means``.
+    ``runs`` {expected, found, missing, incomplete}, ``groups`` (the config of every curve,
+    condition, noise curve and transport task, ``groups.shown``), ``null_means``.
     The paper's five conditions, four σ and three obs are always present as keys (null = no data);
     extra ones with data are added.
     """
     paper = load_paper_reference() if paper is None else paper
+    collection = shown(collection, scenario, body, sigma)
+    curve_of = {g: k for k, g in collection.shown_groups["training"].items()}
     expected_obs = list(expected_obs)
     expected_seeds = list(expected_seeds)
 
@@ -121,6 +125,7 @@ def results_dict(
 
     training: dict[str, Any] = dict.fromkeys(obs_keys)
     complete = select_runs(collection.complete_runs, scenario, body, sigma)
+    complete = complete.assign(obs=complete["group"].map(curve_of).fillna(complete["obs"]))
     episodes = select_runs(collection.episodes, scenario, body, sigma)
     rc = reward_curves(episodes)
     per_run_reward = (episodes.groupby(["obs", "path"])["reward_mean"].mean()
@@ -160,6 +165,7 @@ def results_dict(
             "missing": missing,
             "incomplete": incomplete,
         },
+        "groups": collection.shown_groups,
         "null_means": "no data for this condition / sigma / observation type (not run or not "
         "evaluated); nothing is imputed",
     }

@@ -91,7 +91,11 @@ def reward_sentences(results: Mapping) -> list[str]:
             f"({training[k]['n_seeds']} seeds; training success rate "
             f"{fmt.num(None if rate is None else 100 * rate, 1)} %)."
         )
-    if len(finals) >= 2:
+    comparable = (results.get("groups") or {}).get("comparable", True)
+    if len(finals) >= 2 and (not comparable or not set(finals) <= set(OBS_ORDER)):
+        out.append("- The curves are of configs that differ in more than the observation mode "
+                   "(see the heading): no ordering is compared with the paper's.")
+    elif len(finals) >= 2:
         ranking = sorted(finals, key=lambda k: -finals[k])
         ours = " > ".join(OBS_LABELS.get(k, k) for k in ranking)
         paper_rank = [k for k in OBS_ORDER if k in finals]

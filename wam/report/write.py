@@ -27,6 +27,7 @@ from .collect import Collection
 from .evalfiles import load_holds, load_matrices, primary_eval_dir, transport_frames
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
 from .markdown import success_markdown, transport_markdown
+from .groups import shown
 from .paper import PaperReference, load_paper_reference
 from .readme import Context, build_readme
 from .results import results_dict
@@ -90,6 +91,7 @@ def write_report(
     out = Path(out_dir)
     meta = dict(meta or {})
     paper = load_paper_reference() if paper is None else paper
+    collection = shown(collection, scenario, body, sigma)
     results = results_dict(collection, paper, expected_obs, expected_seeds, scenario, body, sigma)
 
     eval_dir = primary_eval_dir(collection)

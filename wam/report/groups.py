@@ -1,0 +1,128 @@
+"""Which runs each figure and table of the report is over: one config per curve, never two pooled.
+
+A run's ``group`` is its config without the seed (``collect.config_groups``); its seeds are the
+only thing a curve or a table row averages over. The rules (``shown``):
+
+* Fig. 6a/6b and the training numbers: one curve per group of the compared condition (scenario,
+  body, σ). A curve is named by its observation mode when that mode has one group, else by
+  ``<obs> (<group>)``, so two configs of one mode are two curves. The paper's ordering is
+  compared only when the curves' configs differ in nothing but the observation mode (one
+  ``comparison``).
+* Table II, Fig. 8 and the transport table: each condition (Table II), the noise curves and each
+  transport task come from one group: the preferred one that has them (W+L, upright, standard,
+  σ = 0, then most runs, then name: ``preference``); the others are named as not shown.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .collect import Collection
+from .tables import select_runs
+
+
+def preference(runs: pd.DataFrame) -> list[str]:
+    """The groups of complete runs, the preferred first (W+L, upright, standard, σ = 0, more
+    runs, then by name)."""
+    complete = runs[runs["complete"]]
+    if complete.empty:
+        return []
+    per = complete.groupby("group").agg(obs=("obs", "first"), scenario=("scenario", "first"),
+                                        body=("body", "first"), sigma=("sigma", "first"),
+                                        n=("path", "count")).reset_index()
+    per["_score"] = ((per["obs"] != "wl").astype(int) * 8
+                     + (per["scenario"] != "upright").astype(int) * 4
+                     + (per["body"] != "standard").astype(int) * 2
+                     + (~np.isclose(per["sigma"].astype(float), 0.0)).astype(int))
+    per = per.sort_values(["_score", "n", "group"], ascending=[True, False, True])
+    return [str(g) for g in per["group"]]
+
+
+def _first_group(frame: pd.DataFrame, order: Sequence[str]) -> str | None:
+    present = set(frame["group"])
+    return next((g for g in order if g in present), None)
+
+
+def curve_keys(runs: pd.DataFrame) -> dict[str, str]:
+    """``{group: curve key}`` of the given runs: the obs, or ``<obs> (<group>)`` when another
+    group has the same obs."""
+    groups = runs.drop_duplicates("group")[["group", "obs"]]
+    counts = groups["obs"].value_counts()
+    return {str(g): str(o) if counts[o] == 1 else f"{o} ({g})"
+            for g, o in zip(groups["group"], groups["obs"], strict=True)}
+
+
+def _keyed(frame: pd.DataFrame, keys: dict[str, str]) -> pd.DataFrame:
+    if frame.empty:
+        return frame
+    return frame.assign(obs=frame["group"].map(keys).fillna(frame["obs"]))
+
+
+def shown(collection: Collection, scenario: str = "upright", body: str = "standard",
+          sigma: float = 0.0) -> Collection:
+    """The collection as the report shows it (the rules of the module docstring); idempotent.
+
+    Args:
+        collection: every run collected.
+        scenario, body, sigma: the training condition of Fig. 6 and the training numbers.
+
+    Returns:
+        A collection whose ``episodes`` and ``online_eval`` hold the compared condition with
+        ``obs`` replaced by the curve key, and whose ``success``, ``noise`` and ``transport``
+        hold one group per condition, for the noise curves and per task; ``shown_groups``
+        names them.
+    """
+    if collection.shown_groups:
+        return collection
+    selected = select_runs(collection.complete_runs, scenario, body, sigma)
+    keys = curve_keys(selected)
+    order = preference(collection.runs)
+    success = collection.success
+    by_condition: dict[str, str] = {}
+    if not success.empty:
+        for condition in dict.fromkeys(success["condition"]):
+            group = _first_group(success[success["condition"] == condition], order)
+            if group is not None:
+                by_condition[str(condition)] = group
+        keep = [by_condition.get(c) == g for c, g in zip(success["condition"], success["group"],
+                                                         strict=True)]
+        success = success[keep]
+    noise_group = _first_group(collection.noise, order) if not collection.noise.empty else None
+    noise = collection.noise[collection.noise["group"] == noise_group]
+    transport = collection.transport
+    by_task: dict[str, str] = {}
+    if not transport.empty:
+        for task in dict.fromkeys(transport["task"]):
+            group = _first_group(transport[transport["task"] == task], order)
+            if group is not None:
+                by_task[str(task)] = group
+        transport = transport[[by_task.get(t) == g for t, g in zip(
+            transport["task"], transport["group"], strict=True)]]
+    groups: dict[str, Any] = {
+        "training": {key: group for group, key in keys.items()},
+        "comparable": bool(selected["comparison"].nunique() <= 1),
+        "success": by_condition, "noise": noise_group, "transport": by_task,
+        "not_shown": sorted(set(order) - set(keys) - set(by_condition.values())
+                            - {noise_group} - set(by_task.values())),
+    }
+    return dataclasses.replace(
+        collection,
+        episodes=_keyed(select_runs(collection.episodes, scenario, body, sigma), keys),
+        online_eval=_keyed(select_runs(collection.online_eval, scenario, body, sigma), keys),
+        success=success, noise=noise, transport=transport, shown_groups=groups)
+
+
+def names(groups: Sequence[str]) -> str:
+    """Groups for a heading: ``exp/a, exp/b`` as ``exp: a, b`` when they share the experiment."""
+    groups = list(dict.fromkeys(g for g in groups if g))
+    if not groups:
+        return "no runs"
+    experiments = {g.split("/", 1)[0] for g in groups}
+    if len(experiments) == 1:
+        return f"{experiments.pop()}: " + ", ".join(g.split("/", 1)[1] for g in groups)
+    return ", ".join(groups)
