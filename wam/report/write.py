@@ -26,8 +26,8 @@ from . import generalization, videos
 from .collect import Collection
 from .evalfiles import load_holds, load_matrices, primary_eval_dir, transport_frames
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
-from .markdown import success_markdown, transport_markdown
 from .groups import shown
+from .markdown import success_markdown, transport_markdown
 from .paper import PaperReference, load_paper_reference
 from .readme import Context, build_readme
 from .results import results_dict
