@@ -93,7 +93,7 @@ def noise_mean(sigma: float, step: np.ndarray) -> np.ndarray:
 def _write_run(run: Path, obs: str, seed: int, complete: bool = True) -> None:
     run.mkdir(parents=True)
     (run / "config.yaml").write_text(
-        "scenario:\n  name: upright\nbody:\n  name: standard\n"
+        f"experiment: {run.parent.parent.name}\nscenario:\n  name: upright\nbody:\n  name: standard\n"
         f"obs: {obs}\nnoise:\n  sigma: 0.0\nseed: {seed}\nmotion:\n  name: waves\n"
     )
     ep = np.arange(1, N_EPISODES + 1)
@@ -613,8 +613,8 @@ def test_write_report(collection, paper, tmp_path: Path) -> None:
     assert list(tcsv["body"]) == ["standard", "slim", "stout", "standard", "standard"]
     assert list(tcsv["label"]) == ["drag"] * 3 + [LIFT_HALF, LIFT_FULL]
     assert list(tcsv["held_pct"]) == pytest.approx([60.0, 100.0, 0.0, 50.0, 0.0])
-    assert "## Transport after holding (beyond the paper)" in readme
-    section = readme.split("## Transport after holding (beyond the paper)")[1].split("\n## ")[0]
+    assert "## Transport after holding (beyond the paper" in readme
+    section = readme.split("## Transport after holding (beyond the paper")[1].split("\n## ")[0]
     assert "only qualitatively" in section and "better way to show the hold" in section
     assert "| drag | standard | 5 | 80.0 | 60.0 | 75.0 | +0.76 |" in section
     assert "| drag | slim | 4 | 100.0 | 100.0 | 100.0 | n/a |" in section
@@ -654,8 +654,9 @@ def test_write_report_without_transport(collection, tmp_path: Path) -> None:
     assert not any("transport" in p.name for p in out.iterdir())  # stale copies removed
     assert json.loads((out / "results.json").read_text())["transport"] == {}
     readme = (out / "README.md").read_text()
-    section = readme.split("## Transport after holding (beyond the paper)")[1].split("\n## ")[0]
-    body = [line for line in section.splitlines() if line.strip()]
+    section = readme.split("## Transport after holding (beyond the paper")[1].split("\n## ")[0]
+    assert section.startswith("; no runs)\n")
+    body = [line for line in section.splitlines()[1:] if line.strip()]
     assert len(body) == 1
     assert body[0].startswith("No transport data")
     assert "`python -m wam.transport run_dir=... task=drag`" in body[0]
