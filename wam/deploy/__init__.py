@@ -9,7 +9,7 @@ Usage::
 
     from wam.deploy import HoldingController
 
-    ctrl = HoldingController.load("runs/default/upright-standard-wl-sigma0.0/seed=0")
+    ctrl = HoldingController.load("upright-paper-wl")  # a shipped policy, or a run folder
     ctrl.reset()                                  # new episode: clears the LSTM state
     for _ in range(10):                           # one episode = the run's env.max_steps
         q = read_joint_angles()                   # {"right_s0": ..., ..., "left_w2": ...} rad

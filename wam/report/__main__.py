@@ -38,7 +38,8 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> _Parser:
     p = _Parser(prog="python -m wam.report", description="Build the reproduction report.")
-    p.add_argument("--runs", default="runs", help="runs root (default: runs)")
+    p.add_argument("--runs", default="runs",
+                   help="a folder of runs at any depth: runs, runs/<experiment>, ... (runs)")
     p.add_argument("--out", default="reports", help="output directory (default: reports)")
     p.add_argument(
         "--expected-obs",
@@ -92,7 +93,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not runs_root.is_dir():
         return _fail(
             f"error: --runs {args.runs!r} is not a directory; allowed: an existing runs "
-            "root holding <experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/"
+            "folder of runs at any depth (runs, runs/<experiment>, one config or one run)"
         )
     out = Path(args.out)
     if out.exists() and not out.is_dir():
