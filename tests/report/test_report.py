@@ -93,7 +93,8 @@ def noise_mean(sigma: float, step: np.ndarray) -> np.ndarray:
 def _write_run(run: Path, obs: str, seed: int, complete: bool = True) -> None:
     run.mkdir(parents=True)
     (run / "config.yaml").write_text(
-        f"experiment: {run.parent.parent.name}\nscenario:\n  name: upright\nbody:\n  name: standard\n"
+        f"experiment: {run.parent.parent.name}\n"
+        "scenario:\n  name: upright\nbody:\n  name: standard\n"
         f"obs: {obs}\nnoise:\n  sigma: 0.0\nseed: {seed}\nmotion:\n  name: waves\n"
     )
     ep = np.arange(1, N_EPISODES + 1)

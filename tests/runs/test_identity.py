@@ -114,15 +114,3 @@ def test_committed_runs_are_in_their_configs_folders_and_load() -> None:
         assert (run / "config.yaml").read_text().startswith(f"# run {run.parent.name}:")
         assert load_run_config(run / "config.yaml").obs.name == config["obs"]["name"]
 
-
-@pytest.mark.parametrize(("preset", "sweep"), [("ablation", ["obs=wl"]), ("ablation", ["obs=pos"]),
-                                               ("horizontal", ["train.episodes=3000"]),
-                                               ("wide", ["obs=w"])])
-def test_todays_sweeps_name_the_committed_folders(preset: str, sweep: list[str]) -> None:
-    """Rerunning a paper sweep finds its published runs (a schema key added without an
-    ``ADDED_KEYS`` entry would rename every run and fails here)."""
-    register_configs()
-    with initialize_config_dir(config_dir=str(REPO / "sweeps"), version_base="1.3"):
-        cfg = validate(compose(config_name=preset, overrides=[
-            f"hydra.searchpath=[file://{CONF_DIR}]", *sweep, "seed=0"]))  # the sweeper's params
-    assert (PUBLISHED / preset / run_name(cfg) / "seed=0" / "summary.json").is_file()

@@ -1,0 +1,28 @@
+"""Today's paper sweeps name the folders of the committed runs (``wam.runs.identity``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from wam.config import register_configs, validate
+from wam.runs.identity import run_name
+
+REPO = Path(__file__).resolve().parents[2]
+CONF_DIR = REPO / "conf"
+PUBLISHED = REPO / "reports" / "runs"
+
+
+@pytest.mark.parametrize(("preset", "sweep"), [("ablation", ["obs=wl"]), ("ablation", ["obs=pos"]),
+                                               ("horizontal", ["train.episodes=3000"]),
+                                               ("wide", ["obs=w"])])
+def test_todays_sweeps_name_the_committed_folders(preset: str, sweep: list[str]) -> None:
+    """Rerunning a paper sweep finds its published runs (a schema key added without an
+    ``ADDED_KEYS`` entry would rename every run and fails here)."""
+    register_configs()
+    with initialize_config_dir(config_dir=str(REPO / "sweeps"), version_base="1.3"):
+        cfg = validate(compose(config_name=preset, overrides=[
+            f"hydra.searchpath=[file://{CONF_DIR}]", *sweep, "seed=0"]))  # the sweeper's params
+    assert (PUBLISHED / preset / run_name(cfg) / "seed=0" / "summary.json").is_file()
