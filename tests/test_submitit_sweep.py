@@ -53,7 +53,7 @@ def test_three_job_sweep_through_submitit(cli: Any, tiny_args: tuple[str, ...],
     proc = cli("run", "-m", "hydra/launcher=slurm_local", f"runs_root={root}", *tiny_args,
                "seed=0-2", timeout=900)
     assert proc.returncode == 0, proc.stderr
-    runs = sorted((root / "default" / "upright-standard-wl-sigma0.0").glob("seed=*"))
+    runs = sorted(root.glob("default/upright-standard-wl-sigma0.0-*/seed=*"))
     assert [r.name for r in runs] == ["seed=0", "seed=1", "seed=2"]
     for run in runs:
         assert (run / "summary.json").is_file() and (run / "final_model.zip").is_file()

@@ -31,6 +31,7 @@ TRAIN = ["train=smoke", "train.episodes=4", "train.eval_episodes=0",
 RUNS = {"wl": "t/upright-standard-wl-sigma0.0", "w": "t/upright-standard-w-sigma0.0",
         "pos": "t/upright-standard-pos-sigma0.0", "horizontal": "t/horizontal-standard-w-sigma0.0",
         "wl-episode-graph": "e/upright-standard-wl-sigma0.0"}
+"""The readable part of each run's config folder (the rest is its config's hash)."""
 
 
 @pytest.fixture(scope="session")
@@ -50,7 +51,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     for proc in procs:
         out, _ = proc.communicate(timeout=300)
         assert proc.returncode == 0, out
-    dirs = {k: root / name / "seed=0" for k, name in RUNS.items()}
+    dirs = {k: next(root.glob(f"{name}-*/seed=0")) for k, name in RUNS.items()}
     for d in dirs.values():
         assert (d / "final_model.zip").is_file() and (d / "config.yaml").is_file()
     return dirs

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from conftest import subprocess_env, wam_command
 
+from wam.agents.manifest import resolve_policy
 from wam.deploy import HoldingController
 from wam.deploy.__main__ import EXIT_BROKEN_PIPE, serve
 from wam.deploy.plausibility import LIMITS, ImplausibleSkeleton, check_skeleton
@@ -21,7 +22,7 @@ from wam.sim.baxter import ARM_JOINTS, TORSO_HEIGHT
 from wam.sim.humanoid import PRESETS
 
 REPO = Path(__file__).resolve().parents[2]
-UPRIGHT = REPO / "reports" / "runs" / "ablation" / "upright-standard-wl-sigma0.0" / "seed=0"
+UPRIGHT = resolve_policy("upright-paper-wl")
 BASE = np.array([0.0, 0.0, TORSO_HEIGHT])
 
 
