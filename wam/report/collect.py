@@ -13,6 +13,7 @@ leak into the reported statistics.
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import json
 import math
@@ -27,7 +28,7 @@ import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
 from wam.runs.folders import run_folders
-from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity
+from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, normalised
 from wam.sim.transport import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 
 RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed", "group",
@@ -141,8 +142,8 @@ def config_groups(config: dict[str, Any]) -> tuple[str, str]:
     config outside the schema (hand-made) is identified by the hash of its own text."""
     experiment = str(config.get("experiment", ""))
     try:
-        tree = identity(config)
-        group = group_name(config)
+        full = normalised(config)
+        tree, group = identity(full), group_name(full)
     except Exception:  # noqa: BLE001 - any config is grouped; a foreign one by its own text
         tree = {k: v for k, v in config.items() if k not in EXCLUDED}
         group = f"{experiment}/config-{_short_hash(tree)}"
@@ -152,6 +153,12 @@ def config_groups(config: dict[str, Any]) -> tuple[str, str]:
     else:
         tree.pop("obs", None)
     return group, f"{experiment}/{_short_hash(tree)}"
+
+
+@functools.lru_cache(maxsize=4096)
+def _groups_of_text(text: str) -> tuple[str, str]:
+    """``config_groups`` of a config.yaml's text (the report collects a root several times)."""
+    return config_groups(yaml.safe_load(text) or {})
 
 
 def _identity(run_dir: Path, root: Path) -> dict[str, Any]:
@@ -172,8 +179,9 @@ def _read_run(
     config_path = run_dir / "config.yaml"
     if config_path.exists():
         try:
-            config = yaml.safe_load(config_path.read_text(encoding="utf-8")) or {}
-            row["group"], row["comparison"] = config_groups(config)
+            text = config_path.read_text(encoding="utf-8")
+            config = yaml.safe_load(text) or {}
+            row["group"], row["comparison"] = _groups_of_text(text)
             row["experiment"] = str(config.get("experiment", ""))
             for key, dotted in [
                 ("scenario", "scenario.name"),

@@ -19,6 +19,7 @@ serialised as sorted JSON.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import textwrap
@@ -71,6 +72,10 @@ def _get(tree: Mapping[str, Any], dotted: str) -> Any:
     return node
 
 
+class Normalised(dict[str, Any]):
+    """A config tree ``normalised`` has filled in (passed on as is: no second merge)."""
+
+
 def normalised(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
     """The config with every schema key (legacy values for keys older runs lack), as plain data.
 
@@ -84,6 +89,8 @@ def normalised(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
         omegaconf.errors.OmegaConfBaseException: a key outside the schema or a value of the
             wrong type.
     """
+    if isinstance(cfg, Normalised):
+        return cfg
     saved = OmegaConf.create(_plain(cfg))
     for key, value in ADDED_KEYS.items():
         if OmegaConf.select(saved, key) is None:
@@ -91,12 +98,12 @@ def normalised(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
     saved.seed = 0 if OmegaConf.select(saved, "seed") is None else saved.seed
     merged = OmegaConf.merge(OmegaConf.structured(Config), saved)
     assert isinstance(merged, DictConfig)
-    return _plain(merged)
+    return Normalised(_plain(merged))
 
 
 def identity(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
     """The canonical config a run is identified by (see the module docstring)."""
-    tree = normalised(cfg)
+    tree = copy.deepcopy(dict(normalised(cfg)))
     for key in EXCLUDED:
         _drop(tree, key)
     for key, legacy in ADDED_KEYS.items():
@@ -120,12 +127,14 @@ def prefix(cfg: DictConfig | Mapping[str, Any]) -> str:
 
 def run_name(cfg: DictConfig | Mapping[str, Any]) -> str:
     """The config folder's name ``<prefix>-<hash>``: ``upright-standard-wl-sigma0.0-1a2b3c4d``."""
-    return f"{prefix(cfg)}-{config_hash(cfg)}"
+    tree = normalised(cfg)
+    return f"{prefix(tree)}-{config_hash(tree)}"
 
 
 def group_name(cfg: DictConfig | Mapping[str, Any]) -> str:
     """The config of a run as the report names it: ``<experiment>/<run_name>``."""
-    return f"{_plain(cfg).get('experiment', '')}/{run_name(cfg)}"
+    tree = normalised(cfg)
+    return f"{tree.get('experiment', '')}/{run_name(tree)}"
 
 
 def run_dir_of(cfg: DictConfig) -> Path:
