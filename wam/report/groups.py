@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -126,3 +127,11 @@ def names(groups: Sequence[str]) -> str:
     if len(experiments) == 1:
         return f"{experiments.pop()}: " + ", ".join(g.split("/", 1)[1] for g in groups)
     return ", ".join(groups)
+
+
+def of_runs(collection: Collection, run_dirs: Sequence[Path]) -> list[str]:
+    """The groups of the given run folders (those collected)."""
+    runs = collection.runs
+    by_dir = {(collection.root / p).resolve(): g
+              for p, g in zip(runs["path"], runs["group"], strict=True)}
+    return [by_dir[d.resolve()] for d in run_dirs if d.resolve() in by_dir]

@@ -133,14 +133,6 @@ def _shown(ctx: Context, key: str) -> Any:
     return (ctx.results.get("groups") or {}).get(key)
 
 
-def _groups_of_runs(ctx: Context, run_dirs: list[Path]) -> list[str]:
-    """The groups of the given run folders (as collected)."""
-    runs = ctx.collection.runs
-    by_dir = {(ctx.collection.root / p).resolve(): g
-              for p, g in zip(runs["path"], runs["group"], strict=True)}
-    return [by_dir[d.resolve()] for d in run_dirs if d.resolve() in by_dir]
-
-
 @section("groups_training")
 def _groups_training(ctx: Context) -> list[str]:
     return [groups.names(list((_shown(ctx, "training") or {}).values()))]
@@ -170,13 +162,13 @@ def _groups_transport(ctx: Context) -> list[str]:
 
 @section("groups_pictures")
 def _groups_pictures(ctx: Context) -> list[str]:
-    return [groups.names(_groups_of_runs(ctx, [ctx.eval_dir.parent] if ctx.eval_dir else []))]
+    return [groups.names(groups.of_runs(ctx.collection, [ctx.eval_dir.parent] if ctx.eval_dir else []))]
 
 
 @section("groups_videos")
 def _groups_videos(ctx: Context) -> list[str]:
     gifs = videos.episode_videos(ctx.collection).values()
-    return [groups.names(_groups_of_runs(ctx, [g.parent.parent.parent for g in gifs]))]
+    return [groups.names(groups.of_runs(ctx.collection, [g.parent.parent.parent for g in gifs]))]
 
 
 @section("groups_generalization")
