@@ -162,7 +162,8 @@ def _groups_transport(ctx: Context) -> list[str]:
 
 @section("groups_pictures")
 def _groups_pictures(ctx: Context) -> list[str]:
-    return [groups.names(groups.of_runs(ctx.collection, [ctx.eval_dir.parent] if ctx.eval_dir else []))]
+    runs = [ctx.eval_dir.parent] if ctx.eval_dir else []
+    return [groups.names(groups.of_runs(ctx.collection, runs))]
 
 
 @section("groups_videos")
