@@ -68,7 +68,7 @@ def test_tiny_run_writes_checkpoints(tiny_run: TinyRun) -> None:
     assert (ckpt / "episode_000016.zip").exists()
     assert state["wall_time"] > 0
     leftovers = [p.name for p in tiny_run.run_dir.rglob(".*") if p.is_file()]
-    assert leftovers == []
+    assert leftovers == [".lock"]  # the run's lock (wam.runs.lock), no temporary files
 
 
 def test_tiny_run_writes_tensorboard_events(tiny_run: TinyRun) -> None:

@@ -13,6 +13,7 @@ import pytest
 
 pytest.importorskip("imageio_ffmpeg")
 
+from wam.agents.manifest import resolve_policy  # noqa: E402
 from wam.agents.rollout import deterministic_episode  # noqa: E402
 from wam.config import load_run_config  # noqa: E402
 from wam.envs.holding import HoldingEnv  # noqa: E402
@@ -26,7 +27,7 @@ from wam.video import (  # noqa: E402
 )
 
 REPO = Path(__file__).resolve().parents[1]
-SHIPPED = REPO / "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0"
+SHIPPED = resolve_policy("upright-paper-wl")
 
 
 class ConstantPolicy:
