@@ -15,7 +15,7 @@ import pytest
 
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
-from wam.report.collect import TRANSPORT_FRAMES
+from wam.report.evalfiles import TRANSPORT_FRAMES
 from wam.sim.scene import Scene
 from wam.sim.transport_scene import LIFT_SELF_SUPPORT, TransportScene
 from wam.sim.water import WaterParams

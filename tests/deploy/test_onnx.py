@@ -18,6 +18,7 @@ pytest.importorskip("onnxruntime")
 
 
 from wam.agents.factory import env_kwargs  # noqa: E402
+from wam.agents.manifest import resolve_policy  # noqa: E402
 from wam.config import load_run_config  # noqa: E402
 from wam.deploy import HoldingController  # noqa: E402
 from wam.deploy.__main__ import main as deploy_main  # noqa: E402
@@ -28,8 +29,8 @@ from wam.sim.baxter import TORSO_HEIGHT  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = {
-    "upright": REPO / "reports/runs/ablation/upright-standard-wl-sigma0.0/seed=0",
-    "horizontal": REPO / "reports/runs/horizontal/horizontal-standard-wl-sigma0.0/seed=0",
+    "upright": resolve_policy("upright-paper-wl"),
+    "horizontal": resolve_policy("horizontal-paper-wl"),
 }
 
 

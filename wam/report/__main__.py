@@ -21,7 +21,8 @@ from wam.commands import ArgumentParser
 from wam.provenance import git_commit
 
 from .collect import collect
-from .tables import OBS_ORDER, parse_seeds
+from .results import parse_seeds
+from .tables import OBS_ORDER
 from .write import write_report
 
 RUN_FIRST = "python -m wam.run -m obs=wl,w,pos seed=0-4"
@@ -29,7 +30,8 @@ RUN_FIRST = "python -m wam.run -m obs=wl,w,pos seed=0-4"
 
 def _parser() -> ArgumentParser:
     p = ArgumentParser(prog="python -m wam.report", description="Build the reproduction report.")
-    p.add_argument("--runs", default="runs", help="runs root (default: runs)")
+    p.add_argument("--runs", default="runs",
+                   help="a folder of runs at any depth: runs, runs/<experiment>, ... (runs)")
     p.add_argument("--out", default="reports", help="output directory (default: reports)")
     p.add_argument(
         "--expected-obs",
@@ -83,7 +85,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not runs_root.is_dir():
         return _fail(
             f"error: --runs {args.runs!r} is not a directory; allowed: an existing runs "
-            "root holding <experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/"
+            "folder of runs at any depth (runs, runs/<experiment>, one config or one run)"
         )
     out = Path(args.out)
     if out.exists() and not out.is_dir():

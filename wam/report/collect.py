@@ -1,16 +1,22 @@
 """Gather training/evaluation run directories into pandas frames.
 
-Layout: ``<root>/<experiment>/<scenario>-<body>-<obs>-sigma<σ>/seed=<n>/``. A run is complete only
-when ``summary.json`` exists and parses (it is written last by the trainer); incomplete runs appear
+A run is any folder with a ``config.yaml`` at any depth below the root (``runs``, one
+experiment's folder, one config's folder or one run; ``wam.runs.folders.run_folders``). What a
+run is comes from its ``config.yaml`` (and ``summary.json``), never from folder names: its
+``group`` is its config without the seed (``<experiment>/<run_name>``, ``wam.runs.identity``),
+its ``comparison`` the same without the observation mode. A run is complete only when
+``summary.json`` exists and parses (it is written last by the trainer); incomplete runs appear
 in ``Collection.runs`` but contribute no numbers to the other frames, so that partial runs never
 leak into the reported statistics.
 """
 
 from __future__ import annotations
 
+import copy
+import functools
+import hashlib
 import json
 import math
-import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,14 +27,12 @@ import pandas as pd
 import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
+from wam.runs.folders import run_folders
+from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, normalised
 from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 
-RUN_NAME = re.compile(
-    r"^(?P<scenario>[^-]+)-(?P<body>[^-]+)-(?P<obs>[^-]+)-sigma(?P<sigma>[0-9]+(?:\.[0-9]+)?)$"
-)
-SEED_NAME = re.compile(r"^seed=(?P<seed>[0-9]+)$")
-
-RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed"]
+RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed", "group",
+               "comparison"]
 RUNS_COLUMNS = [
     *RUN_COLUMNS,
     "domain",
@@ -55,11 +59,6 @@ TRANSPORT_COLUMNS = list(TRANSPORT_CSV_COLUMNS)
 """Columns of ``eval/transport.csv`` (``wam.transport_protocol.CSV_COLUMNS``) as a list."""
 TRANSPORT_OPTIONAL = ("self_support", "arm_share", "torque_share")
 """Transport columns absent from older files; read as NaN (for a lift: load not recorded)."""
-TRANSPORT_FRAMES = re.compile(r"^transport_(?P<task>[^_/]+)_frames\.png$")
-"""Frames written by ``wam.transport``; ``<task>`` is ``drag`` or ``lift`` (the lift at the
-default self-support, the one the report shows) or, for a lift at another self-support,
-``lift-full`` / ``lift-ss<percent>``."""
-
 
 @dataclass
 class Collection:
@@ -83,6 +82,8 @@ class Collection:
     noise: pd.DataFrame
     transport: pd.DataFrame = field(default_factory=lambda: _empty_transport())
     warnings: list[str] = field(default_factory=list)
+    shown_groups: dict[str, Any] = field(default_factory=dict)
+    """Set by ``groups.shown``: the config group of every curve, condition and task shown."""
 
     @property
     def complete_runs(self) -> pd.DataFrame:
@@ -130,20 +131,41 @@ def _float(value: Any) -> float:
     return out
 
 
+def _short_hash(tree: Any) -> str:
+    text = json.dumps(tree, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:HASH_CHARS]
+
+
+def config_groups(config: dict[str, Any]) -> tuple[str, str]:
+    """``(group, comparison)`` of a run's config: ``<experiment>/<run_name>`` (the config but the
+    seed) and the same without ``obs.name`` (the configs an observation ablation compares). A
+    config outside the schema (hand-made) is identified by the hash of its own text."""
+    experiment = str(config.get("experiment", ""))
+    try:
+        full = normalised(config)
+        tree, group = identity(full), group_name(full)
+    except Exception:  # noqa: BLE001 - any config is grouped; a foreign one by its own text
+        tree = {k: v for k, v in config.items() if k not in EXCLUDED}
+        group = f"{experiment}/config-{_short_hash(tree)}"
+    tree = copy.deepcopy(tree)
+    if isinstance(tree.get("obs"), dict):
+        tree["obs"].pop("name", None)
+    else:
+        tree.pop("obs", None)
+    return group, f"{experiment}/{_short_hash(tree)}"
+
+
+@functools.lru_cache(maxsize=4096)
+def _groups_of_text(text: str) -> tuple[str, str]:
+    """``config_groups`` of a config.yaml's text (the report collects a root several times)."""
+    return config_groups(yaml.safe_load(text) or {})
+
+
 def _identity(run_dir: Path, root: Path) -> dict[str, Any]:
-    """Run identity from the directory names; refined by config.yaml / summary.json later."""
-    rel = run_dir.relative_to(root)
-    name = RUN_NAME.match(run_dir.parent.name)
-    seed = SEED_NAME.match(run_dir.name)
-    return {
-        "path": str(rel),
-        "experiment": rel.parts[0] if len(rel.parts) >= 3 else "",
-        "scenario": name["scenario"] if name else None,
-        "body": name["body"] if name else None,
-        "obs": name["obs"] if name else None,
-        "sigma": float(name["sigma"]) if name else math.nan,
-        "seed": int(seed["seed"]) if seed else -1,
-    }
+    """The run's place (relative to the root) and its group; the rest comes from its files."""
+    return {"path": str(run_dir.relative_to(root)), "experiment": "", "scenario": None,
+            "body": None, "obs": None, "sigma": math.nan, "seed": -1, "group": "",
+            "comparison": ""}
 
 
 def _read_run(
@@ -157,7 +179,10 @@ def _read_run(
     config_path = run_dir / "config.yaml"
     if config_path.exists():
         try:
-            config = yaml.safe_load(config_path.read_text(encoding="utf-8")) or {}
+            text = config_path.read_text(encoding="utf-8")
+            config = yaml.safe_load(text) or {}
+            row["group"], row["comparison"] = _groups_of_text(text)
+            row["experiment"] = str(config.get("experiment", ""))
             for key, dotted in [
                 ("scenario", "scenario.name"),
                 ("body", "body.name"),
@@ -271,8 +296,8 @@ def _transport_frame(parts: list[tuple[dict, pd.DataFrame]]) -> pd.DataFrame:
 
 
 def find_run_dirs(runs_root: Path) -> list[Path]:
-    """All ``seed=<n>`` run directories under ``runs_root/<experiment>/<name>/``."""
-    return sorted(p for p in runs_root.glob("*/*/seed=*") if p.is_dir())
+    """Every run folder at ``runs_root`` or at any depth below it (a folder with config.yaml)."""
+    return run_folders(runs_root)
 
 
 def collect(runs_root: str | Path, experiment: str | None = None,
@@ -292,9 +317,9 @@ def collect(runs_root: str | Path, experiment: str | None = None,
         "transport": [],
     }
     for run_dir in find_run_dirs(root):
-        if experiment is not None and run_dir.relative_to(root).parts[0] != experiment:
-            continue
         row, frames = _read_run(run_dir, root, warnings)
+        if experiment is not None and row["experiment"] != experiment:
+            continue
         row["domain"] = row.get("domain") or "paper"
         if domain is not None and row["domain"] != domain:
             continue
@@ -366,66 +391,3 @@ def failed_runs(collection: Collection) -> list[str]:
     """Every run directory that is not complete, with its status."""
     bad = collection.runs[~collection.runs["complete"]]
     return [f"{r.path}: {r.status}" for r in bad.itertuples()]
-
-
-def primary_eval_dir(collection: Collection) -> Path | None:
-    """The evaluation directory used for single-run figures (Fig. 4, Fig. 7).
-
-    Preference: complete upright/standard/W+L/σ=0 run with eval/, lowest seed; otherwise the first
-    complete run with eval/ in path order.
-    """
-    runs = collection.complete_runs
-    runs = runs[runs["has_eval"]]
-    if runs.empty:
-        return None
-    score = (
-        (runs["obs"] != "wl").astype(int) * 8
-        + (runs["scenario"] != "upright").astype(int) * 4
-        + (runs["body"] != "standard").astype(int) * 2
-        + (~np.isclose(runs["sigma"].astype(float), 0.0)).astype(int)
-    )
-    best = runs.assign(_score=score.to_numpy()).sort_values(["_score", "seed", "path"]).iloc[0]
-    return collection.root / best["path"] / "eval"
-
-
-def load_matrices(eval_dir: Path) -> dict[str, np.ndarray] | None:
-    """Arrays of ``eval/matrices.npz`` (W_U, L_U, Γ at first/final step), or None if absent."""
-    path = eval_dir / "matrices.npz"
-    if not path.exists():
-        return None
-    with np.load(path) as data:
-        return {k: np.asarray(data[k]) for k in data.files}
-
-
-def transport_frames(collection: Collection) -> dict[str, Path]:
-    """Rendered transport frames to show per task: {task: eval/transport_<task>_frames.png}
-    (for the lift: the default self-support's; frames of other supports are not shown).
-
-    Only runs with transport rows for that task count; among them the run preferred by
-    :func:`primary_eval_dir` (W+L, upright, standard, σ = 0, lowest seed) wins, then path order.
-    """
-    transport = collection.transport
-    if transport.empty:
-        return {}
-    primary = primary_eval_dir(collection)
-    out: dict[str, Path] = {}
-    for task in dict.fromkeys(transport["task"]):
-        paths = sorted(set(transport.loc[transport["task"] == task, "path"]))
-        dirs = [collection.root / p / "eval" for p in paths]
-        if primary is not None and primary in dirs:
-            dirs.remove(primary)
-            dirs.insert(0, primary)
-        for eval_dir in dirs:
-            png = eval_dir / f"transport_{task}_frames.png"
-            if TRANSPORT_FRAMES.match(png.name) and png.is_file():
-                out[str(task)] = png
-                break
-    return out
-
-
-def load_holds(eval_dir: Path) -> dict[str, dict] | None:
-    """Contents of ``eval/holds.json`` ({condition: {linking, image}}), or None if absent."""
-    path = eval_dir / "holds.json"
-    if not path.exists():
-        return None
-    return _read_json(path)
