@@ -193,7 +193,8 @@ def _transport_rows(columns: list[str] = TRANSPORT_COLUMNS) -> pd.DataFrame:
             unstable = body == "stout" and k == 1
             robot = math.nan if unstable else 1.0
             human = math.nan if unstable else (0.9 if held else 0.3)
-            rows.append((task, body, k, link, gamma, robot, human, human / robot, held, support))
+            rows.append((task, body, k, link, gamma, robot, human, human / robot, held, support,
+                         math.nan, math.nan))
     return pd.DataFrame(rows, columns=TRANSPORT_COLUMNS)[columns]
 
 
