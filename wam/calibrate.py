@@ -6,7 +6,8 @@ and writes ``calibration.json`` (final total linking per policy: mean, min, max;
 the shoulders or the body's centre line; ``results`` is the upright scenario's Γ_U, ``horizontal``
 the horizontal one's Γ_H, both with the paper's ``anchor`` water; ``water`` the same tables with
 every other water model, ``water["buoyant"][scenario]``, ``wam.sim.water``; ``horizontal_height``
-the scripted cradle's Γ_H on each still body placed higher or lower, per water model) and
+the scripted cradle's Γ_H on each still body placed higher or lower, per water model;
+``cradle_lift`` the scripted cradle lifting each body out of still buoyant water) and
 ``calibration_holds.png`` (the scripted holds on the still bodies, one row per scenario, the
 linking in the captions).
 """
@@ -20,16 +21,23 @@ from typing import Any
 import numpy as np
 
 from wam.commands import ArgumentParser
+from wam.config import EnvConf
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import scripted_policy
 from wam.files import atomic_write_bytes, atomic_write_json
 from wam.provenance import git_commit, machine
+from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS
+from wam.sim.motion import MotionParams
 from wam.sim.scene import SCENARIOS
+from wam.sim.transport_moves import arm_load, cradle_result, lift, release
+from wam.sim.transport_scene import TransportScene
 from wam.sim.water import WATER_MODES
 
 POLICIES = ("scripted", "zero", "random")
+ACTION_SCALE = EnvConf.action_scale
+"""The env's default action scale (rad per unit action), used by the scripted lift."""
 LINKING_SYMBOL = {"upright": "Γ_U", "horizontal": "Γ_H"}
 
 
@@ -92,6 +100,43 @@ def height_profile(scenario: str = "horizontal", water: str = "anchor") -> dict[
     return out
 
 
+LIFT_HEIGHTS = (0.10, 0.15, 0.25)
+"""Rises (m) of the robot's torso in the scripted cradle lift."""
+
+
+def cradled_scene(body: str = "standard", task: str = "cradle") -> TransportScene:
+    """A transport scene in buoyant still water after the scripted cradle hold (10 steps from
+    the spawn pose, the env's action scale), the person at the square's centre."""
+    scene = TransportScene(PRESETS[body], "horizontal", MotionParams(name="still"),
+                           water="buoyant", task=task)
+    scene.reset(POSES["spawn"], np.zeros(2), 0.0)
+    script = scripted_policy("horizontal", ACTION_SCALE, POSES["spawn"])
+    for _ in range(10):
+        scene.move_arms(scene.arm_qpos() + ACTION_SCALE * script(scene.arm_qpos()))
+    return scene
+
+
+def cradle_lift_profile() -> dict[str, Any]:
+    """The scripted cradle lifting a person out of still buoyant water: per body and torso rise
+    (``LIFT_HEIGHTS``), the person's rise, whether it counts as held (≥ 0.10 m, between the
+    arms), the share of the weight the arms carry at the end and the most loaded arm
+    actuator's share of its effort limit (``wam.sim.transport_moves.arm_load``)."""
+    out: dict[str, Any] = {}
+    for body in PRESETS:
+        before = arm_load(cradled_scene(body))[0]
+        row: dict[str, Any] = {"arm_share_before": before}
+        for height in LIFT_HEIGHTS:
+            scene = cradled_scene(body)
+            release(scene, freeze_arms=True)
+            result = cradle_result(lift(scene, height=height))
+            share, torque = arm_load(scene)
+            row[f"{height:.2f}"] = {"rise": result.humanoid_displacement,
+                                    "held": result.held, "arm_share": share,
+                                    "torque_share": torque}
+        out[body] = row
+    return out
+
+
 def holds_figure() -> bytes:
     """PNG of the scripted hold on each still body (needs offscreen OpenGL)."""
     import matplotlib
@@ -131,10 +176,12 @@ def main(argv: list[str] | None = None) -> None:
     water = {mode: {scenario: calibrate(scenario=scenario, water=mode) for scenario in SCENARIOS}
              for mode in WATER_MODES if mode != "anchor"}
     heights = {mode: height_profile("horizontal", mode) for mode in WATER_MODES}
+    lifts = cradle_lift_profile()
     atomic_write_json(args.out / "calibration.json", {"results": results["upright"],
                                                       "horizontal": results["horizontal"],
                                                       "water": water,
                                                       "horizontal_height": heights,
+                                                      "cradle_lift": lifts,
                                                       "git_commit": git_commit(),
                                                       "machine": machine()})
     try:

@@ -77,7 +77,9 @@ def test_calibration_tables(tmp_path: Path) -> None:
              "standard/waves/zero": {"linking_mean": 0.1, "linking_min": 0.1}}
     calibration = {"results": table, "horizontal": table,
                    "water": {"buoyant": {"horizontal": table}},
-                   "horizontal_height": {"anchor": {"standard": {"+0.00": 1.61, "+0.12": 0.96}}}}
+                   "horizontal_height": {"anchor": {"standard": {"+0.00": 1.61, "+0.12": 0.96}}},
+                   "cradle_lift": {"slim": {"arm_share_before": 0.03, "0.15": {
+                       "rise": 0.109, "held": True, "arm_share": 0.72, "torque_share": 1.0}}}}
     res = water.results(tmp_path, calibration)
     assert set(res["scripted"]) == {f"{s}/standard/{m}/{w}" for s, w in (
         ("upright", "anchor"), ("horizontal", "anchor"), ("horizontal", "buoyant"))
@@ -85,6 +87,7 @@ def test_calibration_tables(tmp_path: Path) -> None:
     lines = "\n".join(water.markdown_lines(res))
     assert "| horizontal | standard | 1.60 | 1.20 [0.90] | 1.60 | 1.20 [0.90] |" in lines
     assert "| anchor | standard | 1.61 | 0.96 |" in lines
+    assert "| slim | 0.11* m, arms 72 % of the weight (3 %), effort 100 % |" in lines
 
 
 def test_nothing_to_show(tmp_path: Path) -> None:

@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wam.envs.scripted import scripted_policy
+from wam import calibrate
+from wam.calibrate import cradled_scene
 from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS, make_params
 from wam.sim.motion import Drift, MotionParams
@@ -140,17 +141,6 @@ def test_the_attitude_returns_to_the_scenario_pose() -> None:
     assert np.linalg.norm(err) < 0.05
 
 
-def cradled_scene(task: str = "cradle", body: str = "standard") -> TransportScene:
-    """A transport scene in buoyant still water after the scripted cradle hold (10 steps)."""
-    scene = TransportScene(make_params(body), "horizontal", MotionParams(name="still"),
-                           water="buoyant", task=task)
-    scene.reset(POSES["spawn"], np.zeros(2), 0.0)
-    script = scripted_policy("horizontal", 0.5, POSES["spawn"])
-    for _ in range(10):
-        scene.move_arms(scene.arm_qpos() + 0.5 * script(scene.arm_qpos()))
-    return scene
-
-
 def test_a_cradle_lift_raises_the_person_out_of_the_water() -> None:
     scene = cradled_scene()
     assert scene.weld is None
@@ -182,3 +172,16 @@ def test_a_lift_onto_the_seat_takes_the_person_out_of_buoyant_water() -> None:
     scene.reset(POSES["spawn"], np.zeros(2), 0.0)     # a new episode is in the water again
     assert scene.in_water and scene.tethered
     assert scene.model.body_gravcomp[scene.humanoid_body] == 0.0
+
+
+def test_the_cradle_lift_profile(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(calibrate, "PRESETS", {"stout": PRESETS["stout"]})
+    monkeypatch.setattr(calibrate, "LIFT_HEIGHTS", (0.15,))
+    profile = calibrate.cradle_lift_profile()
+    row = profile["stout"]
+    assert set(row) == {"arm_share_before", "0.15"}
+    assert row["arm_share_before"] < 0.1               # floating: the water carries the person
+    lift_row = row["0.15"]
+    assert lift_row["rise"] > 0.05 and lift_row["arm_share"] > 0.3
+    assert lift_row["held"] == (lift_row["rise"] >= 0.10)
+    assert 0.0 <= lift_row["torque_share"] <= 1.0 + 1e-6

@@ -122,6 +122,7 @@ def results(root: Path, calibration: Mapping[str, Any] | None) -> dict[str, Any]
         "cradle": _records(cradle_table(root)),
         "scripted": {},
         "height": dict(calibration.get("horizontal_height") or {}),
+        "cradle_lift": dict(calibration.get("cradle_lift") or {}),
     }
     by_mode = {"anchor": {"upright": calibration.get("results"),
                           "horizontal": calibration.get("horizontal")},
@@ -173,6 +174,24 @@ def markdown_lines(res: Mapping[str, Any]) -> list[str]:
             for body, row in bodies.items():
                 lines.append(f"| {mode} | {body} | "
                              + " | ".join(fmt.num(row[o]) for o in offsets) + " |")
+        lines.append("")
+    lifts = res.get("cradle_lift") or {}
+    if lifts:
+        heights = [k for k in next(iter(lifts.values())) if k != "arm_share_before"]
+        lines += ["The scripted cradle lifting a person out of still buoyant water "
+                  "(`python -m wam.calibrate`; the robot's torso rises by the height given): "
+                  "the person's rise (m), the share of the weight the arms carry at the end "
+                  "(floating in the cradle before the lift: the share in brackets) and the most "
+                  "loaded arm actuator's share of its effort limit; * = held (rose ≥ 0.10 m "
+                  "between the arms).", "",
+                  "| body | " + " | ".join(f"torso +{h} m" for h in heights) + " |",
+                  "|---|" + "---|" * len(heights)]
+        for body, row in lifts.items():
+            cells = [f"{fmt.num(row[h]['rise'])}{'*' if row[h]['held'] else ''} m, arms "
+                     f"{fmt.num(100 * row[h]['arm_share'], 0)} % of the weight "
+                     f"({fmt.num(100 * row['arm_share_before'], 0)} %), effort "
+                     f"{fmt.num(100 * row[h]['torque_share'], 0)} %" for h in heights]
+            lines.append(f"| {body} | " + " | ".join(cells) + " |")
         lines.append("")
     policies = pd.DataFrame(res.get("policies") or [])
     if not policies.empty:
