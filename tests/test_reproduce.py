@@ -38,18 +38,30 @@ def test_chain_lifts_at_the_default_and_at_full_weight(
 ) -> None:
     transports = [a for a in _stages(monkeypatch, preset, tmp_path) if a[1] == "wam.transport"]
     run_dir = f"run_dir='{find_run(tmp_path / 'runs', reproduce.EVAL_RUNS[0])}'"
+    horizontal = f"run_dir='{find_run(tmp_path / 'runs', reproduce.EVAL_RUNS[1])}'"
     smoke = reproduce.SMOKE_TRANSPORT if preset == "smoke" else []
     assert transports == [
         ["-m", "wam.transport", run_dir, "task=drag", *smoke],
         ["-m", "wam.transport", run_dir, "task=lift", *smoke],
         ["-m", "wam.transport", run_dir, "task=lift", "lift_self_support=0", *smoke],
+        ["-m", "wam.transport", horizontal, "task=cradle", "water=buoyant", *smoke],
     ]
+
+
+def test_chain_evaluates_the_shipped_policies_in_the_other_water(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    stages = _stages(monkeypatch, "full", tmp_path)
+    water = [a for a in stages if "protocols=[water]" in a]
+    shipped = reproduce.shipped_runs(tmp_path / "runs")
+    assert [a[2] for a in water] == [f"run_dir='{run}'" for run in shipped]
+    trains = [a[a.index("--config-name") + 1] for a in stages if "--config-name" in a]
+    assert "horizontal_buoyant" in trains
 
 
 def test_chain_reports_after_the_transports(monkeypatch: pytest.MonkeyPatch,
                                             tmp_path: Path) -> None:
     modules = [a[1] for a in _stages(monkeypatch, "smoke", tmp_path)]
-    assert modules.count("wam.transport") == 3
+    assert modules.count("wam.transport") == 4
     assert modules.index("wam.report") > max(i for i, m in enumerate(modules)
                                              if m == "wam.transport")
 

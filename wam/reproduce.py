@@ -11,6 +11,10 @@ Presets:
   evaluated on the grid (closed loop; the open-loop and shuffled controls for each
   representation's seed 0) and on the Table II conditions, the noise protocol for the ``wide``
   runs; the ``wide`` W+L seed-0 policy is shipped beside the paper one.
+  The water experiments (issue #14): the horizontal policy trained in buoyant water
+  (``sweeps/horizontal_buoyant.yaml``), the shipped policies' Table II conditions in the other
+  water model (``protocols=[water]``), the cradle lift of the horizontal policy out of buoyant
+  water (``task=cradle``), and the calibration's scripted holds and lifts in both waters.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
 ``--check`` regenerates the tables from the committed policies in ``reports/runs`` and fails
 when they differ from the committed ``reports/results.json`` beyond the stated tolerance.
@@ -42,9 +46,9 @@ EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
 """The shipped policies, found by their configs (``wam.runs.folders.find_run``; never by folder
 names, which hold the config's hash): every protocol, and their ``final_model.zip`` is
 published."""
-EXPERIMENTS = ("ablation", "horizontal", "wide")
+EXPERIMENTS = ("ablation", "horizontal", "wide", "horizontal_buoyant")
 """The experiments the chain trains (``sweeps/ablation.yaml``, ``horizontal.yaml``,
-``wide.yaml``)."""
+``wide.yaml``, ``horizontal_buoyant.yaml``)."""
 GRID_EXPERIMENTS = ("ablation", "wide")
 """Upright experiments whose every run is evaluated on the generalisation grid."""
 CONTROL_EPISODES = 50
@@ -123,14 +127,24 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
                               "horizontal", "-m", *extra], timings)
     _run("train wide", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", "wide",
                         "-m", *extra], timings)
+    _run("train horizontal buoyant", ["-m", "wam.run", "--config-dir", "sweeps",
+                                      "--config-name", "horizontal_buoyant", "-m", *extra],
+         timings)
     eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
     shipped = shipped_runs(runs)
     for run in evaluated_runs(runs):
         stage = "evaluate" if run in shipped else "evaluate grid"
         _run(stage, ["-m", "wam.evaluate", f"run_dir='{run}'",
                      *evaluation_args(run, run in shipped), *eval_extra], timings)
+    for run in shipped:  # the Table II conditions in the other water model (not in --check)
+        _run("evaluate water", ["-m", "wam.evaluate", f"run_dir='{run}'", "protocols=[water]",
+                                *eval_extra], timings)
     for stage, args in transport_stages(preset, shipped[0]):
         _run(stage, args, timings)
+    # shipped[1]: the horizontal policy (EVAL_RUNS[1]), lifted out of buoyant water
+    _run("transport cradle", ["-m", "wam.transport", f"run_dir='{shipped[1]}'", "task=cradle",
+                              "water=buoyant", *(SMOKE_TRANSPORT if preset == "smoke" else [])],
+         timings)
     _run("calibrate", ["-m", "wam.calibrate", "--out", str(out)], timings)
     report_runs = runs
     if preset == "full":
