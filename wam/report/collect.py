@@ -28,7 +28,7 @@ import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
 from wam.runs.folders import run_folders
-from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, normalised
+from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, lookup, normalised
 from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 
 RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed", "group",
@@ -89,18 +89,6 @@ class Collection:
     def complete_runs(self) -> pd.DataFrame:
         """Rows of ``runs`` whose summary.json exists and parsed."""
         return self.runs[self.runs["complete"]]
-
-
-def _get(config: dict, dotted: str) -> Any:
-    """Look up ``a.b`` in a nested (or already flattened) config mapping."""
-    if dotted in config:
-        return config[dotted]
-    node: Any = config
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return None
-        node = node[part]
-    return node
 
 
 def _read_json(path: Path) -> dict:
@@ -190,15 +178,15 @@ def _read_run(
                 ("motion", "motion.name"),
                 ("domain", "domain.name"),
             ]:
-                value = _get(config, dotted)
+                value = lookup(config, dotted)
                 if isinstance(value, dict):
                     value = value.get("name")
                 if value is not None:
                     row[key] = str(value)
-            if _get(config, "noise.sigma") is not None:
-                row["sigma"] = _float(_get(config, "noise.sigma"))
-            if _get(config, "seed") is not None:
-                row["seed"] = int(_get(config, "seed"))
+            if lookup(config, "noise.sigma") is not None:
+                row["sigma"] = _float(lookup(config, "noise.sigma"))
+            if lookup(config, "seed") is not None:
+                row["seed"] = int(lookup(config, "seed"))
         except (yaml.YAMLError, TypeError, ValueError) as exc:
             warnings.append(f"{row['path']}: unreadable config.yaml ({exc})")
 

@@ -23,7 +23,7 @@ import yaml
 
 from . import fmt
 
-FINDINGS = Path(__file__).resolve().parent / "findings" / "water.md"
+FINDINGS = Path(__file__).resolve().parent / "water.md"
 """What the water results mean (hand-written, shown under the section's tables)."""
 SATURATED = 0.99
 """An arm actuator at this share of its effort limit or more counts as saturated."""

@@ -8,7 +8,7 @@ from typing import Any
 
 import yaml
 
-from .identity import CONFIG_FILE, normalised
+from .identity import CONFIG_FILE, lookup, normalised
 
 SKIPPED_PARTS = (".sweeps", "checkpoints", "eval", "tb")
 """Folders below which no run lives (Hydra's sweep bookkeeping, a run's own subfolders)."""
@@ -40,15 +40,6 @@ def read_config(run_dir: Path) -> dict[str, Any]:
     return data
 
 
-def _lookup(tree: Mapping[str, Any], dotted: str) -> Any:
-    node: Any = tree
-    for part in dotted.split("."):
-        if not isinstance(node, Mapping) or part not in node:
-            return None
-        node = node[part]
-    return node
-
-
 def matching_runs(root: str | Path, where: Mapping[str, Any]) -> Iterator[Path]:
     """The complete runs below ``root`` whose config has every ``dotted.key: value`` of ``where``
     (keys read from the config with the legacy defaults filled in, e.g. ``domain.name``)."""
@@ -56,9 +47,9 @@ def matching_runs(root: str | Path, where: Mapping[str, Any]) -> Iterator[Path]:
         if not (run / "summary.json").is_file():
             continue
         tree = read_config(run)
-        if any(_lookup(tree, k) is None for k in where):  # an old config: legacy values
+        if any(lookup(tree, k) is None for k in where):  # an old config: legacy values
             tree = normalised(tree)
-        if all(_lookup(tree, k) == v for k, v in where.items()):
+        if all(lookup(tree, k) == v for k, v in where.items()):
             yield run
 
 

@@ -63,7 +63,19 @@ def _drop(tree: dict[str, Any], dotted: str) -> None:
         node.pop(leaf, None)
 
 
-def _get(tree: Mapping[str, Any], dotted: str) -> Any:
+def lookup(tree: Mapping[str, Any], dotted: str) -> Any:
+    """The value at ``a.b`` of a nested config mapping (a flat key ``"a.b"`` wins), ``None``
+    when a level is missing.
+
+    Args:
+        tree: a config as nested mappings.
+        dotted: the key, levels joined by dots.
+
+    Returns:
+        The value, or ``None``.
+    """
+    if dotted in tree:
+        return tree[dotted]
     node: Any = tree
     for part in dotted.split("."):
         if not isinstance(node, Mapping) or part not in node:
@@ -107,7 +119,7 @@ def identity(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
     for key in EXCLUDED:
         _drop(tree, key)
     for key, legacy in ADDED_KEYS.items():
-        if _get(tree, key) == legacy:
+        if lookup(tree, key) == legacy:
             _drop(tree, key)
     return tree
 
