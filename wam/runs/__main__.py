@@ -6,26 +6,19 @@ bad argument (nothing moved).
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+
+from wam.commands import ArgumentParser
 
 from .migrate import migrate
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> NoReturn:
-        print(f"error: {message}; usage: python -m wam.runs migrate PATH [--dry-run]",
-              file=sys.stderr)
-        sys.exit(2)
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
-    parser = _Parser(prog="python -m wam.runs", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = ArgumentParser(prog="python -m wam.runs", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
     m = sub.add_parser("migrate", help="move old-layout runs into their config's folders")
     m.add_argument("path", help="a folder of runs (any depth)")
     m.add_argument("--dry-run", action="store_true", help="only print what would move")
