@@ -94,3 +94,21 @@ def test_nothing_to_show(tmp_path: Path) -> None:
     make_run(tmp_path, "plain", buoyant=None)
     assert water.results(tmp_path, None) == {}
     assert "No water-model results" in water.markdown_lines({})[0]
+
+
+def test_horizontal_online_curves_and_holds(tmp_path: Path) -> None:
+    run = make_run(tmp_path, "h1", scenario="horizontal", buoyant=None)
+    pd.DataFrame({"episode": [0, 10, 20], "linking": [0.2, 0.4, 1.0], "success_rate": 0.0,
+                  "n": 1}).to_csv(run / "online_eval.csv", index=False)
+    make_run(tmp_path, "u1", buoyant=None)     # upright: not a horizontal curve
+    table = water.online_table(tmp_path)
+    assert table["run"].unique().tolist() == ["exp (anchor, fast, seed 3)"]
+    assert table["linking"].round(6).tolist() == [0.2, 0.3, round(1.6 / 3, 6)]  # running mean
+    fig = water.online_figure(table)
+    assert len(fig.axes[0].lines) == 2            # the run and the threshold
+    assert water.horizontal_holds(tmp_path) is None
+    (run / "eval" / "holds.json").write_text(json.dumps({"horizontal": {"linking": 1.6}}))
+    holds = water.horizontal_holds(tmp_path)
+    assert holds is not None and holds[0] == {"horizontal": {"linking": 1.6}}
+    lines = "\n".join(water.markdown_lines({"cradle": [{}]}, [water.FIGURES[0]]))
+    assert water.FIGURES[0] in lines and water.FIGURES[1] not in lines

@@ -319,7 +319,7 @@ def _generalization(ctx: Context) -> list[str]:
 
 @section("water")
 def _water(ctx: Context) -> list[str]:
-    return water.markdown_lines(ctx.results.get("water") or {})
+    return water.markdown_lines(ctx.results.get("water") or {}, ctx.files)
 
 
 @section("targets")

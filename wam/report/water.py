@@ -13,18 +13,22 @@ scene calibration (``calibration.json``):
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import yaml
+from matplotlib.figure import Figure
 
 from . import fmt
+from .tables import SUCCESS_THRESHOLD
 
 FINDINGS = Path(__file__).resolve().parent / "water.md"
 """What the water results mean (hand-written, shown under the section's tables)."""
+FIGURES = ("fig_horizontal_online.png", "fig_horizontal_holds.png")
+"""The section's figures (written by ``wam.report.write``)."""
 SATURATED = 0.99
 """An arm actuator at this share of its effort limit or more counts as saturated."""
 
@@ -105,6 +109,54 @@ def cradle_table(root: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+SMOOTH = 10
+"""Online evaluations (one episode each) averaged per point of the horizontal curves."""
+
+
+def online_table(root: Path) -> pd.DataFrame:
+    """The horizontal runs' online evaluations (``online_eval.csv``: the deterministic policy,
+    one episode every ``train.eval_every`` episodes), smoothed over ``SMOOTH`` evaluations."""
+    frames = []
+    for run, cfg in _runs(root):
+        csv = run / "online_eval.csv"
+        if cfg["scenario"]["name"] != "horizontal" or not csv.exists():
+            continue
+        frame = pd.read_csv(csv)
+        label = (f"{cfg.get('experiment', '')} ({_water(cfg)}, "
+                 f"{(cfg.get('algo') or {}).get('name', '')}, seed {cfg['seed']})")
+        frames.append(pd.DataFrame({
+            "run": label, "episode": frame["episode"],
+            "linking": frame["linking"].rolling(SMOOTH, min_periods=1).mean()}))
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(
+        columns=["run", "episode", "linking"])
+
+
+def online_figure(table: pd.DataFrame) -> Figure:
+    """Fig. 6b for the horizontal runs: smoothed online Γ_H against the episode, one line per
+    run (water model, algorithm), the success threshold dotted."""
+    fig = Figure(figsize=(5.0, 3.0), layout="constrained")
+    ax = fig.add_subplot()
+    for run, g in table.groupby("run", sort=False):
+        ax.plot(g["episode"].clip(lower=1), g["linking"], lw=1.0, label=str(run))
+    ax.axhline(SUCCESS_THRESHOLD, color="0.4", ls=":", lw=0.8, label="Γ_ref")
+    ax.set_xscale("log")
+    ax.set_xlabel("Episode (log scale)")
+    ax.set_ylabel(f"Γ_H after 10 steps (mean of {SMOOTH})")
+    ax.set_title("Horizontal: online evaluation by water model")
+    ax.legend(fontsize=6, loc="upper left")
+    return fig
+
+
+def horizontal_holds(root: Path) -> tuple[dict[str, Any], Path] | None:
+    """``holds.json`` and the eval folder of the horizontal run with rendered holds that trained
+    with the anchor weld (the shipped horizontal policy), if any."""
+    for run, cfg in _runs(root):
+        holds = run / "eval" / "holds.json"
+        if cfg["scenario"]["name"] == "horizontal" and _water(cfg) == "anchor" and holds.exists():
+            return yaml.safe_load(holds.read_text()), run / "eval"
+    return None
+
+
 def _records(frame: pd.DataFrame) -> list[dict[str, Any]]:
     return [{k: (None if isinstance(v, float) and np.isnan(v) else
                  float(v) if isinstance(v, np.floating) else
@@ -139,8 +191,9 @@ def results(root: Path, calibration: Mapping[str, Any] | None) -> dict[str, Any]
     return out if has_water or out["cradle"] else {}
 
 
-def markdown_lines(res: Mapping[str, Any]) -> list[str]:
-    """The section's lines (none without results)."""
+def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[str]:
+    """The section's lines (none without results); ``files`` are the report's files, whose
+    horizontal figures (``FIGURES``) are shown when written."""
     if not res:
         return ["No water-model results (`python -m wam.calibrate`, `python -m wam.evaluate "
                 "... protocols=[water]`).", ""]
@@ -221,6 +274,14 @@ def markdown_lines(res: Mapping[str, Any]) -> list[str]:
                          f"{r.seed} | {fmt.num(r.success, 1)} % of {r.n} | "
                          f"{fmt.num(r.final_linking)} |")
         lines.append("")
+    if FIGURES[0] in files:
+        lines += [f"![horizontal online evaluation]({FIGURES[0]})", "",
+                  "Online evaluation of the horizontal runs (one deterministic episode every 10 "
+                  f"training episodes, mean of {SMOOTH}).", ""]
+    if FIGURES[1] in files:
+        lines += [f"![horizontal holds]({FIGURES[1]})", "",
+                  "Final holds of the shipped horizontal policy (anchor weld, waves) on the "
+                  "three bodies, the captions' Γ is Γ_H (`protocols=[pictures]`).", ""]
     cradle = pd.DataFrame(res.get("cradle") or [])
     if not cradle.empty:
         lines += ["Cradle lift out of buoyant water (`python -m wam.transport ... task=cradle "

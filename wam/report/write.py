@@ -42,6 +42,7 @@ FIGURE_FILES = (
     "fig4_heatmaps.png",
     "fig7_holds.png",
     "fig_generalization.png",
+    *water.FIGURES,
 )
 TABLE_FILES = (
     "table_success.md",
@@ -136,6 +137,12 @@ def write_report(
         grid = pd.DataFrame(results["generalization"]["grid"])
         payload["fig_generalization.png"] = generalization.figure_png(grid)
     results["water"] = water.results(collection.root, meta.get("calibration"))
+    online = water.online_table(collection.root)
+    if not online.empty:
+        payload[water.FIGURES[0]] = _png(water.online_figure(online))
+    horizontal_holds = water.horizontal_holds(collection.root)
+    if horizontal_holds is not None:
+        payload[water.FIGURES[1]] = _png(fig7_holds(*horizontal_holds))
     payload["results.json"] = (
         json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n"
     ).encode()
