@@ -61,6 +61,13 @@ class WaterParams:
         roll_period: natural period of roll and pitch about the scenario pose, s.
         yaw_period: natural period of yaw, s.
         rotation_damping: rotational drag as a fraction of critical.
+
+    Sources: ``density`` is fresh water (998 kg/m³ at 20 °C, rounded); ``reserve`` the human
+    body's mean density with inflated lungs, ≈ 0.98 of the water's (why a relaxed swimmer floats
+    with the face just out); the lying water-plane follows from the humanoid's own dimensions.
+    The periods and damping ratios are modelling choices, not measurements: slow enough that the
+    arms, not the water, dominate a hold (the tether is 40× softer than the heave spring), and
+    damped so a released person settles within a wave period.
     """
 
     density: float = 1000.0
@@ -83,7 +90,11 @@ def waterplane_area(body: HumanoidParams, scenario: str, params: WaterParams) ->
 
 
 def check_water(mode: str) -> None:
-    """Raise ``ValueError`` naming ``mode`` and the allowed ones."""
+    """Check a water model's name.
+
+    Raises:
+        ValueError: one line naming ``mode`` and the allowed ones.
+    """
     if mode not in WATER_MODES:
         raise ValueError(f"env.water={mode!r} is not known; allowed: {', '.join(WATER_MODES)}")
 
@@ -94,9 +105,14 @@ class Buoyancy:
     Args:
         model: the compiled scene (the body must have its weight: ``gravcomp = 0``).
         body_id: the floating person's body.
-        area: water-plane area, m².
-        scenario: ``upright`` or ``horizontal`` (only for the record).
+        area: water-plane area, m² (``waterplane_area``).
         params: the model's constants.
+
+    Attributes:
+        mass: the person's mass, kg; ``s_eq`` the equilibrium depth and ``depth`` the prism's
+            height, m; ``k_heave`` the linearised buoyancy, N/m; ``k_tether``, ``k_roll``,
+            ``k_yaw`` and the ``c_*`` the springs and dampers the periods and damping ratios
+            of ``WaterParams`` give for this body.
     """
 
     def __init__(self, model: mujoco.MjModel, body_id: int, area: float,
