@@ -66,7 +66,8 @@ class WaterParams:
     body's mean density with inflated lungs, ≈ 0.98 of the water's (why a relaxed swimmer floats
     with the face just out); the lying water-plane follows from the humanoid's own dimensions.
     The periods and damping ratios are modelling choices, not measurements: slow enough that the
-    arms, not the water, dominate a hold (the tether is 40× softer than the heave spring), and
+    arms, not the water, dominate a hold (the tether, 0.17 kN/m, is 24× softer than a lying
+    body's buoyancy spring), and
     damped so a released person settles within a wave period.
     """
 
