@@ -67,8 +67,7 @@ class WaterParams:
     with the face just out); the lying water-plane follows from the humanoid's own dimensions.
     The periods and damping ratios are modelling choices, not measurements: slow enough that the
     arms, not the water, dominate a hold (the tether, 0.17 kN/m, is 24× softer than a lying
-    body's buoyancy spring), and
-    damped so a released person settles within a wave period.
+    body's buoyancy spring), and damped so a released person settles within a wave period.
     """
 
     density: float = 1000.0
