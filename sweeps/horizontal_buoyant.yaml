@@ -1,6 +1,7 @@
-# The horizontal scenario in buoyant water (wam/sim/water.py): the same W+L policy and budget as
-# sweeps/horizontal.yaml, the person floating by buoyancy instead of welded to the wave; with
-# algo=fast (the paper network) and algo=perceive (normalised inputs, separate critic).
+# The horizontal scenario in buoyant water (wam/sim/water.py): the same W+L policy, algorithm and
+# budget as sweeps/horizontal.yaml, the person floating by buoyancy instead of welded to the wave.
+# Beside it: horizontal_buoyant_perceive.yaml (algo=perceive) and horizontal_perceive.yaml (the
+# anchor weld, algo=perceive) — the four horizontal runs of the report's water section.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant -m
 defaults:
   - config
@@ -16,4 +17,3 @@ hydra:
     params:
       seed: "0"
       train.episodes: "3000"
-      algo: fast,perceive

@@ -55,7 +55,7 @@ def test_chain_evaluates_the_shipped_policies_in_the_other_water(
     shipped = reproduce.shipped_runs(tmp_path / "runs")
     assert [a[2] for a in water] == [f"run_dir='{run}'" for run in shipped]
     trains = [a[a.index("--config-name") + 1] for a in stages if "--config-name" in a]
-    assert "horizontal_buoyant" in trains
+    assert set(reproduce.WATER_EXPERIMENTS) <= set(trains)
 
 
 def test_chain_reports_after_the_transports(monkeypatch: pytest.MonkeyPatch,
@@ -130,7 +130,10 @@ def test_evaluation_args_per_run(tmp_path: Path) -> None:
         "protocols=[success,floating,generalization]", "generalization.control_episodes=0"]
     order = reproduce.evaluated_runs(runs)
     assert order[:3] == reproduce.shipped_runs(runs)
-    assert len(order) == 3 + 15 + 12 - 2 and run["ablation", "w", 3] in order[3:]
+    n_grid = sum(1 for r in PUBLISHED.rglob("summary.json")
+                 if r.parts[-4] in reproduce.GRID_EXPERIMENTS)
+    assert n_grid == 15 + 15
+    assert len(order) == 3 + n_grid - 2 and run["ablation", "w", 3] in order[3:]
     assert not any("horizontal" in p.parts for p in order[3:])
 
 

@@ -11,8 +11,8 @@ Presets:
   evaluated on the grid (closed loop; the open-loop and shuffled controls for each
   representation's seed 0) and on the Table II conditions, the noise protocol for the ``wide``
   runs; the ``wide`` W+L seed-0 policy is shipped beside the paper one.
-  The water experiments (issue #14): the horizontal policy trained in buoyant water
-  (``sweeps/horizontal_buoyant.yaml``), the shipped policies' Table II conditions in the other
+  The water experiments (issue #14): the horizontal policy trained in buoyant water and with
+  ``algo=perceive`` (``WATER_EXPERIMENTS``), the shipped policies' Table II conditions in the other
   water model (``protocols=[water]``), the cradle lift of the horizontal policy out of buoyant
   water (``task=cradle``), and the calibration's scripted holds and lifts in both waters.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
@@ -46,9 +46,10 @@ EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
 """The shipped policies, found by their configs (``wam.runs.folders.find_run``; never by folder
 names, which hold the config's hash): every protocol, and their ``final_model.zip`` is
 published."""
-EXPERIMENTS = ("ablation", "horizontal", "wide", "horizontal_buoyant")
-"""The experiments the chain trains (``sweeps/ablation.yaml``, ``horizontal.yaml``,
-``wide.yaml``, ``horizontal_buoyant.yaml``)."""
+WATER_EXPERIMENTS = ("horizontal_buoyant", "horizontal_buoyant_perceive", "horizontal_perceive")
+"""The horizontal runs of the water section (``sweeps/<name>.yaml`` each)."""
+EXPERIMENTS = ("ablation", "horizontal", "wide", *WATER_EXPERIMENTS)
+"""The experiments the chain trains (``sweeps/<name>.yaml`` each)."""
 GRID_EXPERIMENTS = ("ablation", "wide")
 """Upright experiments whose every run is evaluated on the generalisation grid."""
 CONTROL_EPISODES = 50
@@ -127,9 +128,9 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
                               "horizontal", "-m", *extra], timings)
     _run("train wide", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", "wide",
                         "-m", *extra], timings)
-    _run("train horizontal buoyant", ["-m", "wam.run", "--config-dir", "sweeps",
-                                      "--config-name", "horizontal_buoyant", "-m", *extra],
-         timings)
+    for name in WATER_EXPERIMENTS:
+        _run(f"train {name}", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", name,
+                               "-m", *extra], timings)
     eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
     shipped = shipped_runs(runs)
     for run in evaluated_runs(runs):

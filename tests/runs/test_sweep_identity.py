@@ -17,7 +17,11 @@ PUBLISHED = REPO / "reports" / "runs"
 
 @pytest.mark.parametrize(("preset", "sweep"), [("ablation", ["obs=wl"]), ("ablation", ["obs=pos"]),
                                                ("horizontal", ["train.episodes=3000"]),
-                                               ("wide", ["obs=w"])])
+                                               ("wide", ["obs=w"]),
+                                               *((name, ["train.episodes=3000"]) for name in (
+                                                   "horizontal_buoyant",
+                                                   "horizontal_buoyant_perceive",
+                                                   "horizontal_perceive"))])
 def test_todays_sweeps_name_the_committed_folders(preset: str, sweep: list[str]) -> None:
     """Rerunning a paper sweep finds its published runs (a schema key added without an
     ``ADDED_KEYS`` entry would rename every run and fails here)."""
