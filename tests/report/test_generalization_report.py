@@ -116,3 +116,10 @@ def test_results_and_markdown_lines(root: Path) -> None:
     assert "- W+L trained on `wide`: 50 % on the extrapolation conditions (worst c2: 38 %)" in text
     assert "| extrapolation_mean | 50.0 | >= 90 % | 2 | missed |" in text
     assert markdown_lines({})[0].startswith("- No run has a generalisation evaluation")
+
+
+@pytest.mark.parametrize(("gap", "text"), [(-0.3, "0"), (0.4, "0"), (-2.4, "-2"), (86.6, "87")])
+def test_gaps_are_whole_points_without_a_signed_zero(gap: float, text: str) -> None:
+    from wam.report.generalization import _points
+
+    assert _points(gap) == text

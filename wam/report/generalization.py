@@ -297,6 +297,11 @@ def _pm(mean: Any, sd: Any) -> str:
     return f"{mean:.0f} ± {sd:.0f}" if sd is not None else f"{mean:.0f}"
 
 
+def _points(x: float) -> str:
+    """A gap in whole points, without a sign on zero (``-0.3`` is ``0``)."""
+    return f"{round(float(x)) + 0:d}"
+
+
 def findings(grid: list[dict[str, Any]]) -> list[str]:
     """One generated sentence per finding: per training domain × representation, the mean
     closed-loop success on the extrapolation conditions and how much of it the controls take
@@ -310,9 +315,9 @@ def findings(grid: list[dict[str, Any]]) -> list[str]:
                 f"(worst {ext.loc[ext['closed_mean'].idxmin(), 'condition']}: "
                 f"{ext['closed_mean'].min():.0f} %)")
         if "gap_open_mean" in g and g["gap_open_mean"].notna().any():
-            text += f"; the open-loop control costs it {g['gap_open_mean'].mean():.0f} points"
+            text += f"; the open-loop control costs it {_points(g['gap_open_mean'].mean())} points"
             if "gap_shuffled_mean" in g and g["gap_shuffled_mean"].notna().any():
-                text += f", the shuffled one {g['gap_shuffled_mean'].mean():.0f}"
+                text += f", the shuffled one {_points(g['gap_shuffled_mean'].mean())}"
             text += " (mean over the grid, same episodes)"
         lines.append(text + ".")
     return lines
