@@ -33,7 +33,7 @@ def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path) -> lis
 
 
 @pytest.mark.parametrize("preset", ["smoke", "full"])
-def test_chain_lifts_at_the_default_and_at_full_weight(
+def test_chain_drags_in_both_waters_and_lifts_at_the_default_and_at_full_weight(
     monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path
 ) -> None:
     transports = [a for a in _stages(monkeypatch, preset, tmp_path) if a[1] == "wam.transport"]
@@ -42,6 +42,7 @@ def test_chain_lifts_at_the_default_and_at_full_weight(
     smoke = reproduce.SMOKE_TRANSPORT if preset == "smoke" else []
     assert transports == [
         ["-m", "wam.transport", run_dir, "task=drag", *smoke],
+        ["-m", "wam.transport", run_dir, "task=drag", "water=buoyant", *smoke],
         ["-m", "wam.transport", run_dir, "task=lift", *smoke],
         ["-m", "wam.transport", run_dir, "task=lift", "lift_self_support=0", *smoke],
         ["-m", "wam.transport", horizontal, "task=cradle", "water=buoyant", *smoke],
@@ -61,7 +62,7 @@ def test_chain_evaluates_the_shipped_policies_in_the_other_water(
 def test_chain_reports_after_the_transports(monkeypatch: pytest.MonkeyPatch,
                                             tmp_path: Path) -> None:
     modules = [a[1] for a in _stages(monkeypatch, "smoke", tmp_path)]
-    assert modules.count("wam.transport") == 4
+    assert modules.count("wam.transport") == 5
     assert modules.index("wam.report") > max(i for i, m in enumerate(modules)
                                              if m == "wam.transport")
 

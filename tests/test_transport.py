@@ -24,6 +24,7 @@ from wam.transport_protocol import (
     LEGACY_COLUMNS,
     TransportSettings,
     output_stem,
+    fill_water,
     write_csv,
 )
 
@@ -78,11 +79,51 @@ def test_settings_stem_and_recorded_support() -> None:
     assert math.isnan(TransportSettings().self_support)
     lift = TransportSettings(task="lift", lift_self_support=0.0)
     assert lift.stem == "transport_lift-full" and lift.self_support == 0.0
+    assert TransportSettings(water="buoyant").stem == "transport_drag-buoyant"
+    assert TransportSettings(water="anchor").stem == "transport_drag"
+    assert TransportSettings(task="lift", lift_self_support=0.0,
+                             water="buoyant").stem == "transport_lift-full-buoyant"
+    assert TransportSettings(task="cradle", water="buoyant").stem == "transport_cradle"
 
 
-def _rows(task: str, episode: int, self_support: float = math.nan) -> pd.DataFrame:
+def test_write_csv_keeps_a_drag_in_each_water(tmp_path: Path) -> None:
+    path = tmp_path / "transport.csv"
+    write_csv(path, _rows("drag", 0))
+    write_csv(path, _rows("drag", 1, water="buoyant"))
+    write_csv(path, _rows("drag", 2))  # a rerun replaces only the rows of its own water
+    frame = pd.read_csv(path)
+    assert sorted(zip(frame["water"], frame["episode"], strict=True)) == [
+        ("anchor", 2), ("buoyant", 1)]
+
+
+def test_write_csv_fills_the_water_of_a_file_without_it(tmp_path: Path) -> None:
+    path = tmp_path / "transport.csv"
+    old = pd.DataFrame([{**dict.fromkeys(LEGACY_COLUMNS[2], 0), "task": task, "episode": k,
+                         "self_support": math.nan} for k, task in enumerate(("drag", "cradle"))])
+    old.to_csv(path, index=False)
+    write_csv(path, _rows("drag", 5, water="buoyant"), run_water="anchor")
+    frame = pd.read_csv(path)
+    assert list(frame.columns) == list(COLUMNS)
+    assert sorted(zip(frame["task"], frame["water"], frame["episode"], strict=True)) == [
+        ("cradle", "buoyant", 1), ("drag", "anchor", 0), ("drag", "buoyant", 5)]
+    write_csv(path, _rows("drag", 6), run_water="anchor")  # replaces the filled-in anchor drag
+    frame = pd.read_csv(path)
+    assert sorted(zip(frame["task"], frame["water"], frame["episode"], strict=True)) == [
+        ("cradle", "buoyant", 1), ("drag", "anchor", 6), ("drag", "buoyant", 5)]
+
+
+def test_fill_water_keeps_recorded_values() -> None:
+    frame = pd.DataFrame({"task": ["drag", "lift", "cradle"],
+                          "water": ["buoyant", math.nan, math.nan]})
+    assert fill_water(frame, "anchor")["water"].tolist() == ["buoyant", "anchor", "buoyant"]
+    assert fill_water(frame.drop(columns="water"), "buoyant")["water"].tolist() == [
+        "buoyant", "buoyant", "buoyant"]
+
+
+def _rows(task: str, episode: int, self_support: float = math.nan,
+          water: str = "anchor") -> pd.DataFrame:
     return pd.DataFrame([{**dict.fromkeys(COLUMNS, 0), "task": task, "episode": episode,
-                          "self_support": self_support}], columns=list(COLUMNS))
+                          "self_support": self_support, "water": water}], columns=list(COLUMNS))
 
 
 def _stored(path: Path) -> list[tuple[str, int, float]]:

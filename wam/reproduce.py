@@ -2,7 +2,8 @@
 
 Presets:
 - ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), a horizontal policy,
-  every evaluation protocol on the W+L seed-0 policy and the horizontal policy, transport (drag;
+  every evaluation protocol on the W+L seed-0 policy and the horizontal policy, transport (drag
+  in the run's water and in buoyant water;
   lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
   calibration, then the compact results are published into ``reports/runs`` and the report is
   written to ``reports/``.
@@ -64,10 +65,12 @@ SMOKE_EVAL = ["batches=1", "episodes=4", "n_envs=2"]
 SMOKE_TRANSPORT = ["episodes=2", "bodies=[standard]"]
 SMOKE_GRID = ["generalization.episodes=2", "generalization.control_episodes=2"]
 TRANSPORTS = (("transport drag", ["task=drag"]),
+              ("transport drag buoyant", ["task=drag", "water=buoyant"]),
               ("transport lift", ["task=lift"]),
               ("transport lift full weight", ["task=lift", "lift_self_support=0"]))
-"""Transport stages: the drag, the lift at the default self-support and at full weight (the
-report shows both lifts side by side; ``wam.transport`` keeps both in one transport.csv)."""
+"""Transport stages: the drag in the run's water and in buoyant water (issue #14: the upright
+scenario measured in both), the lift at the default self-support and at full weight (the
+report shows them side by side; ``wam.transport`` keeps all in one transport.csv)."""
 
 
 def _run(stage: str, args: list[str], timings: dict[str, float]) -> None:

@@ -59,15 +59,16 @@ if TYPE_CHECKING:  # torch and the env: imported when a transport runs, not for 
 
 CSV_COLUMNS = ("task", "body", "episode", "final_linking", "gamma_success", "robot_displacement",
                "humanoid_displacement", "ratio", "held", "self_support", "arm_share",
-               "torque_share")
+               "torque_share", "water")
 """Columns of a run's ``eval/transport.csv`` (written here, read by the report);
 ``self_support`` is the lift's ``lift_self_support`` (empty for drag), so rows of a lift say
 what load the arms carried; ``arm_share`` and ``torque_share`` (cradle only, at the end of the
 lift; ``wam.sim.transport_moves.arm_load``) are the share of the weight the water no longer
-carries and the most loaded arm actuator's share of its effort limit."""
-LEGACY_COLUMNS = (CSV_COLUMNS[:-3], CSV_COLUMNS[:-2])
-"""The columns of ``transport.csv`` files written before ``self_support``, and before the
-cradle's columns, were recorded."""
+carries and the most loaded arm actuator's share of its effort limit; ``water`` is the water
+model of the hold and the transport (``wam.sim.water``), so one run can be carried in both."""
+LEGACY_COLUMNS = (CSV_COLUMNS[:-4], CSV_COLUMNS[:-3], CSV_COLUMNS[:-1])
+"""The columns of ``transport.csv`` files written before ``self_support``, before the cradle's
+columns, and before ``water`` were recorded."""
 TRANSPORT_SEED = 5_000_000
 
 
@@ -132,7 +133,7 @@ class TransportSettings:
     @property
     def stem(self) -> str:
         """Name stem of the plot and frames of this protocol (``output_stem``)."""
-        return output_stem(self.task, self.lift_self_support)
+        return output_stem(self.task, self.lift_self_support, self.water)
 
     @property
     def self_support(self) -> float:
@@ -219,7 +220,7 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
         row: dict[str, Any] = {"task": task, "body": body, "episode": k,
                                "final_linking": float(info["linking"]),
                                "gamma_success": int(bool(info["success"])),
-                               "self_support": settings.self_support}
+                               "self_support": settings.self_support, "water": env.water}
         if info.get("unstable", False):
             row.update(robot_displacement=np.nan, humanoid_displacement=np.nan, ratio=np.nan,
                        held=0)
@@ -275,36 +276,74 @@ def summarize(frame: pd.DataFrame) -> list[str]:
     return lines
 
 
-def output_stem(task: str, self_support: float = LIFT_SELF_SUPPORT) -> str:
-    """Name stem of a run's plot and frames: ``transport_<task>`` for a drag and a lift at the
-    default ``LIFT_SELF_SUPPORT``; a lift at another self-support gets ``-full`` (0, full weight)
-    or ``-ss<percent>``, so that it does not replace the default lift's files."""
-    if task != "lift" or math.isclose(self_support, LIFT_SELF_SUPPORT):
-        return f"transport_{task}"
-    if self_support == 0.0:
-        return "transport_lift-full"
-    return f"transport_lift-ss{100 * self_support:g}"
+def output_stem(task: str, self_support: float = LIFT_SELF_SUPPORT,
+                water: str | None = None) -> str:
+    """Name stem of a run's plot and frames.
+
+    Args:
+        task: the transport task.
+        self_support: a lift's self-support.
+        water: the water override (``None``: the run's own).
+
+    Returns:
+        ``transport_<task>`` for a drag and a lift at the default ``LIFT_SELF_SUPPORT``; a lift
+        at another self-support gets ``-full`` (0, full weight) or ``-ss<percent>``, and a drag
+        or lift in ``water=buoyant`` gets ``-buoyant``, so that none replaces the default
+        files (``cradle`` is always buoyant and keeps its name).
+    """
+    stem = f"transport_{task}"
+    if task == "lift" and not math.isclose(self_support, LIFT_SELF_SUPPORT):
+        stem += "-full" if self_support == 0.0 else f"-ss{100 * self_support:g}"
+    if water == "buoyant" and task != "cradle":
+        stem += "-buoyant"
+    return stem
 
 
-def _load_keys(frame: pd.DataFrame) -> list[tuple[str, float | None]]:
-    """Per row, what a rerun replaces: the task and, for a lift, the self-support (rounded;
-    None when not recorded, like NaN for drag, whose rows are keyed by the task alone)."""
+def _load_keys(frame: pd.DataFrame) -> list[tuple[str, float | None, str]]:
+    """Per row, what a rerun replaces: the task, the water and, for a lift, the self-support
+    (rounded; None when not recorded, like NaN for drag, whose rows are keyed by the task and
+    water alone)."""
     return [(str(task), None if task != "lift" or pd.isna(support)
-             else round(float(support), 6))
-            for task, support in zip(frame["task"], frame["self_support"], strict=True)]
+             else round(float(support), 6), str(water))
+            for task, support, water in zip(frame["task"], frame["self_support"],
+                                            frame["water"], strict=True)]
 
 
-def write_csv(path: Path, frame: pd.DataFrame) -> None:
-    """Atomically write ``frame``, keeping the rows already in the file of other tasks and of
-    lifts at other self-supports. Rows of a file without the ``self_support`` column are read
-    with it empty; such lift rows, whose load is unknown, are replaced by any new lift rows."""
+def fill_water(frame: pd.DataFrame, run_water: str) -> pd.DataFrame:
+    """``frame`` with the rows of a file from before the ``water`` column given their water:
+    ``buoyant`` for ``cradle`` (which needs it), the run's own ``env.water`` otherwise (the
+    only other water such files were written in).
+
+    Args:
+        frame: transport rows, with or without a ``water`` column.
+        run_water: the run's ``env.water``.
+
+    Returns:
+        A copy with ``water`` filled in.
+    """
+    frame = frame.copy()
+    water = (frame["water"] if "water" in frame else pd.Series(np.nan, index=frame.index)
+             ).astype(object)
+    missing = water.isna()
+    cradle = frame["task"].astype(str) == "cradle"
+    water[missing & cradle] = "buoyant"
+    water[missing & ~cradle] = run_water
+    frame["water"] = water.astype(str)
+    return frame
+
+
+def write_csv(path: Path, frame: pd.DataFrame, run_water: str = "anchor") -> None:
+    """Atomically write ``frame``, keeping the rows already in the file of other tasks, other
+    waters and of lifts at other self-supports. Rows of a file without the ``self_support``
+    column are read with it empty; such lift rows, whose load is unknown, are replaced by any
+    new lift rows. Rows of a file without ``water`` get it from ``fill_water(run_water)``."""
     if path.exists():
         old = pd.read_csv(path)
         if list(old.columns) in (list(CSV_COLUMNS), *(list(c) for c in LEGACY_COLUMNS)):
-            old = old.reindex(columns=list(CSV_COLUMNS))
+            old = fill_water(old.reindex(columns=list(CSV_COLUMNS)), run_water)
             new = set(_load_keys(frame))
-            lift = any(task == "lift" for task, _ in new)
-            keep = [key not in new and not (lift and key == ("lift", None))
+            lift = any(key[0] == "lift" for key in new)
+            keep = [key not in new and not (lift and key[:2] == ("lift", None))
                     for key in _load_keys(old)]
             frame = pd.concat([old[np.array(keep, dtype=bool)], frame], ignore_index=True)
     atomic_write_text(path, frame.to_csv(index=False))
@@ -353,7 +392,7 @@ def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
                           f"{body_rows[0]['final_linking']:.2f}, {held}{load})",
                           out / f"{stem}_frames.png")
     frame = pd.DataFrame(rows, columns=list(CSV_COLUMNS))
-    write_csv(out / "transport.csv", frame)
+    write_csv(out / "transport.csv", frame, str(cfg.env.water))
     if traces:
         plot_traces(traces, task, out / f"{stem}.png")
     return frame

@@ -194,7 +194,7 @@ def _transport_rows(columns: list[str] = TRANSPORT_COLUMNS) -> pd.DataFrame:
             robot = math.nan if unstable else 1.0
             human = math.nan if unstable else (0.9 if held else 0.3)
             rows.append((task, body, k, link, gamma, robot, human, human / robot, held, support,
-                         math.nan, math.nan))
+                         math.nan, math.nan, "anchor"))
     return pd.DataFrame(rows, columns=TRANSPORT_COLUMNS)[columns]
 
 
@@ -412,6 +412,33 @@ def test_transport_table_hand_computed(collection) -> None:
 )
 def test_transport_label(task: str, support: float, label: str) -> None:
     assert transport_label(task, support) == label
+    assert transport_label(task, support, "anchor") == label
+    assert transport_label(task, support, "buoyant") == f"{label}, buoyant water"
+
+
+def test_transport_label_cradle_is_always_buoyant() -> None:
+    assert transport_label("cradle", math.nan, "buoyant") == "cradle"
+
+
+def test_collect_transport_in_both_waters(tmp_path: Path, paper) -> None:
+    """A drag rerun in buoyant water is its own row of the table, never pooled with the
+    anchor's; rows of a file from before the water column get the run's own water."""
+    run = tmp_path / "runs" / "ablation" / "upright-standard-wl-sigma0.0" / "seed=0"
+    _write_run(run, "wl", 0)
+    (run / "eval").mkdir()
+    anchor = _transport_rows()
+    buoyant = anchor[anchor["task"] == "drag"].assign(water="buoyant", held=1)
+    pd.concat([anchor.drop(columns="water"), buoyant.drop(columns="water")]).assign(
+        water=[math.nan] * len(anchor) + ["buoyant"] * len(buoyant)).to_csv(
+        run / "eval" / "transport.csv", index=False)
+    table = transport_table(collect(tmp_path / "runs").transport)
+    drags = table[table["task"] == "drag"]
+    assert list(dict.fromkeys(zip(drags["label"], drags["water"], strict=True))) == [
+        ("drag", "anchor"), ("drag, buoyant water", "buoyant")]
+    by = drags.set_index(["water", "body"])
+    assert by.loc[("anchor", "standard"), "held_pct"] == pytest.approx(60.0)
+    assert by.loc[("buoyant", "standard"), "held_pct"] == pytest.approx(100.0)
+    assert by.loc[("buoyant", "standard"), "n"] == 5
 
 
 def test_collect_transport_csv_without_self_support(tmp_path: Path, paper) -> None:

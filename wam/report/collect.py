@@ -30,6 +30,7 @@ from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
 from wam.runs.folders import run_folders
 from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, lookup, normalised
 from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
+from wam.transport_protocol import fill_water
 
 RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed", "group",
                "comparison"]
@@ -57,7 +58,7 @@ SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
 TRANSPORT_COLUMNS = list(TRANSPORT_CSV_COLUMNS)
 """Columns of ``eval/transport.csv`` (``wam.transport_protocol.CSV_COLUMNS``) as a list."""
-TRANSPORT_OPTIONAL = ("self_support", "arm_share", "torque_share")
+TRANSPORT_OPTIONAL = ("self_support", "arm_share", "torque_share", "water")
 """Transport columns absent from older files; read as NaN (for a lift: load not recorded)."""
 
 @dataclass
@@ -165,6 +166,7 @@ def _read_run(
     row.update(complete=False, has_eval=False)
 
     config_path = run_dir / "config.yaml"
+    water = "anchor"  # runs made before env.water existed
     if config_path.exists():
         try:
             text = config_path.read_text(encoding="utf-8")
@@ -187,6 +189,7 @@ def _read_run(
                 row["sigma"] = _float(lookup(config, "noise.sigma"))
             if lookup(config, "seed") is not None:
                 row["seed"] = int(lookup(config, "seed"))
+            water = str(lookup(config, "env.water") or water)
         except (yaml.YAMLError, TypeError, ValueError) as exc:
             warnings.append(f"{row['path']}: unreadable config.yaml ({exc})")
 
@@ -234,6 +237,8 @@ def _read_run(
             if (eval_dir / fname).exists():
                 try:
                     frames[name] = _read_csv(eval_dir / fname, cols, optional)
+                    if name == "transport":
+                        frames[name] = fill_water(frames[name], water)
                 except (OSError, ValueError, pd.errors.ParserError) as exc:
                     warnings.append(f"{row['path']}: unreadable eval/{fname} ({exc})")
         if (eval_dir / "meta.json").exists():
@@ -280,6 +285,7 @@ def _transport_frame(parts: list[tuple[dict, pd.DataFrame]]) -> pd.DataFrame:
         frame["task"] = frame["task"].astype(str)
         frame["body"] = frame["body"].astype(str)
         frame["self_support"] = frame["self_support"].astype(float)
+        frame["water"] = frame["water"].astype(str)
     return frame
 
 

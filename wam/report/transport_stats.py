@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from wam.sim.transport_scene import TASKS
+from wam.sim.water import WATER_MODES
 
 from .fmt import json_num as _num
 from .tables import CONDITIONS
@@ -22,6 +23,7 @@ from .tables import CONDITIONS
 TRANSPORT_TASKS = TASKS
 TRANSPORT_TABLE_COLUMNS = [
     "task",
+    "water",
     "self_support_pct",
     "label",
     "body",
@@ -48,17 +50,19 @@ def _corr(x: np.ndarray, y: np.ndarray) -> float:
     return float(np.corrcoef(x, y)[0, 1])
 
 
-def transport_label(task: str, self_support: float) -> str:
+def transport_label(task: str, self_support: float, water: str = "anchor") -> str:
     """Row label of a transport: the task; a lift with its load, ``lift (self-support 50 %)``,
     ``lift (full weight)`` (self-support 0) or ``lift (self-support not recorded)`` (NaN: a
-    file from before the ``self_support`` column)."""
+    file from before the ``self_support`` column); a drag or lift in buoyant water ends in
+    ``, buoyant water`` (``cradle`` is always in buoyant water and keeps its name)."""
+    suffix = ", buoyant water" if water == "buoyant" and task != "cradle" else ""
     if task != "lift":
-        return task
+        return f"{task}{suffix}"
     if not math.isfinite(self_support):
-        return "lift (self-support not recorded)"
+        return f"lift (self-support not recorded){suffix}"
     if self_support == 0.0:
-        return "lift (full weight)"
-    return f"lift (self-support {round(100 * self_support, 4):g} %)"
+        return f"lift (full weight){suffix}"
+    return f"lift (self-support {round(100 * self_support, 4):g} %){suffix}"
 
 
 def _supports(transport: pd.DataFrame) -> pd.Series:
@@ -72,20 +76,25 @@ def _supports(transport: pd.DataFrame) -> pd.Series:
 def transport_table(transport: pd.DataFrame) -> pd.DataFrame:
     """Γ-success vs physical hold after transport, per task, self-support and evaluated body.
 
-    Columns: task, self_support_pct (a lift's share of the weight on the person's own legs in %;
+    Columns: task, water (``wam.sim.water``), self_support_pct (a lift's share of the weight on the person's own legs in %;
     0 = full weight on the arms; NaN for drag and when not recorded), label (see
     :func:`transport_label`), body, n (episodes), n_runs, gamma_success_pct, held_pct (both over
     all episodes), held_given_gamma_pct (share of the Γ-successful episodes that also held; NaN
     without any), corr_linking_held (``np.corrcoef`` of final Γ_U with held; NaN when either is
-    constant). Tasks in the order drag, lift, others; lifts by falling self-support (not
-    recorded last); bodies standard, slim, stout, others.
+    constant). Tasks in the order drag, lift, others, each in the order anchor, buoyant
+    water; lifts by falling self-support (not recorded last); bodies standard, slim, stout,
+    others.
     """
     if transport.empty:
         return pd.DataFrame(columns=TRANSPORT_TABLE_COLUMNS)
     supports = _supports(transport)
+    waters = (transport["water"].astype(str) if "water" in transport
+              else pd.Series("anchor", index=transport.index))
     rows = []
-    for task in _ordered(transport["task"].astype(str), TRANSPORT_TASKS):
-        is_task = transport["task"].astype(str) == task
+    for task, water in [(t, w) for t in _ordered(transport["task"].astype(str), TRANSPORT_TASKS)
+                        for w in _ordered(waters[transport["task"].astype(str) == t],
+                                          WATER_MODES)]:
+        is_task = (transport["task"].astype(str) == task) & (waters == water)
         levels = sorted(set(supports[is_task].dropna()), reverse=True)
         if supports[is_task].isna().any():
             levels.append(math.nan)
@@ -100,8 +109,9 @@ def transport_table(transport: pd.DataFrame) -> pd.DataFrame:
                 rows.append(
                     {
                         "task": task,
+                        "water": water,
                         "self_support_pct": 100.0 * support,
-                        "label": transport_label(task, support),
+                        "label": transport_label(task, support, water),
                         "body": body,
                         "n": int(len(group)),
                         "n_runs": int(group["path"].nunique()) if "path" in group else 1,
