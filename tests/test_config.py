@@ -143,7 +143,7 @@ def test_validate_returns_an_int_seed_and_leaves_the_input(compose_cfg) -> None:
      (["algo.batch_size=100000"], "algo.batch_size"), (["algo.vec_env=threads"], "algo.vec_env"),
      (["scenario.name=sideways"], "scenario"),
      (["env.laplacian_graph=never"], "env.laplacian_graph"),
-     (["env.water=sea"], "env.water"),
+     (["env.water=sea"], "env.water"), (["env.action=relative"], "env.action"),
      (["algo.lr_schedule=cosine"], "algo.lr_schedule"),
      (["algo.obs_norm=running"], "algo.obs_norm"), (["algo.critic=twin"], "algo.critic"),
      (["domain=wide", "scenario=horizontal"], "domain"),
@@ -176,6 +176,21 @@ def test_load_run_config_fills_keys_added_since_the_run(compose_cfg, tmp_path: P
     path.write_text(OmegaConf.to_yaml(saved))
     with pytest.raises(ConfigError, match=r"^env\.laplacian_graph='never'"):
         load_run_config(path)
+
+
+def test_runs_saved_before_env_action_load_as_delta(compose_cfg, tmp_path: Path) -> None:
+    """``env.action`` (added after the first runs): a saved config without it is a delta run,
+    with the identity of today's delta config; ``absolute`` is another identity."""
+    assert compose_cfg().env.action == "delta"
+    saved = OmegaConf.to_container(compose_cfg("seed=1"))
+    assert saved["env"].pop("action") == "delta"
+    path = tmp_path / "config.yaml"
+    path.write_text(OmegaConf.to_yaml(saved))
+    cfg = load_run_config(path)
+    assert cfg.env.action == "delta"
+    assert config_hash(saved) == config_hash(compose_cfg("seed=1"))
+    assert config_hash(compose_cfg("env.action=absolute")) != config_hash(compose_cfg())
+    assert validate(compose_cfg("env.action=absolute")).env.action == "absolute"
 
 
 def test_linear_lr_schedule_anneals_to_zero(compose_cfg) -> None:

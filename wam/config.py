@@ -17,6 +17,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
 from wam.envs.domain import Domain, from_dict
+from wam.envs.policy_io import ACTIONS
 from wam.envs.representation import GRAPHS, OBS_MODES
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
@@ -81,7 +82,8 @@ class NoiseConf:
 
 @dataclass
 class EnvConf:
-    """Episode, action and reward settings (the paper's Table I values)."""
+    """Episode, action and reward settings (the paper's Table I values). ``action``: ``delta``
+    (the paper's) or ``absolute`` joint targets (``wam.envs.policy_io.ACTIONS``)."""
 
     max_steps: int = 10
     action_scale: float = 0.5
@@ -91,6 +93,7 @@ class EnvConf:
     controller_max_time: float = ControllerParams.max_time
     laplacian_graph: str = "step"
     water: str = "anchor"
+    action: str = "delta"
 
 
 @dataclass
@@ -246,7 +249,7 @@ def domain_of(cfg: DictConfig) -> Domain:
 
 ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant",
               "algo.obs_norm": "none", "algo.critic": "shared", "algo.memory": "lstm",
-              "domain.name": "paper", "env.water": "anchor"}
+              "domain.name": "paper", "env.water": "anchor", "env.action": "delta"}
 """Keys added to the schema after runs were first made, with the value those older runs used
 implicitly (which need not be today's default)."""
 
@@ -297,6 +300,7 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check(cfg.env.laplacian_graph in GRAPHS, "env.laplacian_graph", cfg.env.laplacian_graph,
            ", ".join(GRAPHS))
     _check(cfg.env.water in WATER_MODES, "env.water", cfg.env.water, ", ".join(WATER_MODES))
+    _check(cfg.env.action in ACTIONS, "env.action", cfg.env.action, ", ".join(ACTIONS))
     a = cfg.algo
     _check(a.n_envs >= 1, "algo.n_envs", a.n_envs, ">= 1")
     _check(a.n_steps >= 1, "algo.n_steps", a.n_steps, ">= 1")

@@ -371,6 +371,7 @@ def test_bodies_build(body: str | dict[str, Any], expected: Any) -> None:
     ({"max_steps": 0}, "max_steps=0"),
     ({"motion": "dance"}, "'dance'"),
     ({"laplacian_graph": "never"}, "'never'"),
+    ({"action": "relative"}, "action='relative'"),
 ])
 def test_bad_arguments_raise_naming_the_value(kwargs: dict[str, Any], value: str) -> None:
     with pytest.raises(ValueError, match=re.escape(value)):
@@ -498,3 +499,58 @@ def test_random_actions_stay_finite_in_a_drift(water: str) -> None:
 def test_random_actions_stay_finite_long(scenario: str, body: str, motion: str,
                                          water: str) -> None:
     assert finite_run(scenario, body, motion, steps=10_000, seed=2, water=water) == 0
+
+
+def _targets_of_steps(env: HoldingEnv, action: np.ndarray, steps: int) -> tuple[np.ndarray,
+                                                                             np.ndarray]:
+    """The start joint angles after ``reset`` and the joint targets handed to the scene at each
+    of ``steps`` steps of the constant ``action``."""
+    env.reset(seed=2)
+    start = env.scene.arm_qpos().copy()
+    targets: list[np.ndarray] = []
+    move = env.scene.move_arms
+
+    def record(target: np.ndarray) -> Any:
+        targets.append(np.array(target))
+        return move(target)
+
+    env.scene.move_arms = record  # type: ignore[method-assign]
+    try:
+        for _ in range(steps):
+            env.step(action)
+    finally:
+        env.scene.move_arms = move  # type: ignore[method-assign]
+    return start, np.array(targets)
+
+
+@pytest.mark.parametrize("action", ["delta", "absolute"])
+def test_zero_action_holds_the_start_posture(action: str) -> None:
+    env = HoldingEnv(action=action, motion="still")
+    start, targets = _targets_of_steps(env, np.zeros(14), 3)
+    np.testing.assert_array_equal(start, env.start_qpos)
+    np.testing.assert_allclose(targets, np.broadcast_to(start, targets.shape), atol=1e-6)
+    np.testing.assert_allclose(env.scene.arm_qpos(), start, atol=1e-3)
+
+
+def test_constant_action_moves_delta_targets_on_and_keeps_absolute_ones() -> None:
+    """A constant action of 0.5: delta targets move about 0.5·scale further every step (where
+    the joint range allows); absolute targets stay the one posture q0 + 0.5·(upper − lower)/2."""
+    a = np.full(14, 0.5)
+    delta = HoldingEnv(action="delta", motion="still")
+    start, moving = _targets_of_steps(delta, a, 4)
+    lower, upper = delta.scene.lower, delta.scene.upper
+    free = moving[-1] < upper - 1e-9
+    assert free.sum() >= 10
+    steps = np.diff(moving[:, free], axis=0)
+    # each target is 0.5·scale beyond the joint angles reached, which miss the last target a bit
+    np.testing.assert_allclose(steps, 0.5 * delta.action_scale, atol=0.02)
+    absolute = HoldingEnv(action="absolute", motion="still")
+    assert absolute.action == "absolute"
+    start_a, fixed = _targets_of_steps(absolute, a, 4)
+    np.testing.assert_array_equal(start_a, start)
+    posture = np.clip(start + 0.5 * (upper - lower) / 2, lower, upper)
+    for target in fixed:
+        np.testing.assert_array_equal(target, posture)
+    np.testing.assert_array_equal(absolute.policy_io.q0, start)
+    absolute.reset(seed=3)
+    assert absolute.policy_io.q0 is None  # the env's reset forgets the reference posture

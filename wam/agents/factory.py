@@ -41,6 +41,7 @@ def env_kwargs(cfg: DictConfig, **overrides: Any) -> dict[str, Any]:
         "reward_params": RewardParams(beta1=e.beta1, beta2=e.beta2, linking_ref=e.linking_ref),
         "controller": ControllerParams(max_time=e.controller_max_time),
         "laplacian_graph": str(e.laplacian_graph),
+        "action": str(e.action),
         "domain": domain_of(cfg),
         "water": str(e.water),
     }

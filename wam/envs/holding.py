@@ -1,8 +1,10 @@
 """Gymnasium environment: Baxter learns to hold a humanoid with both arms (the paper's task).
 
-Action: ``a ∈ [-1, 1]^14``, a change of desired joint angles, scaled by ``action_scale``
-(radians per unit action); the target ``J + scale·a`` is clipped to the joint ranges and handed
-to the compliant joint controller for at most 2 s of simulated time.
+Action: ``a ∈ [-1, 1]^14``, by ``action`` (``wam.envs.policy_io.ACTIONS``) either a change of
+desired joint angles (``delta``, the paper's), scaled by ``action_scale`` (radians per unit
+action), target ``J + scale·a``; or a posture (``absolute``), target ``J0 + a·(upper − lower)/2``
+with ``J0`` the episode's start joint angles. The target is clipped to the joint ranges and
+handed to the compliant joint controller for at most 2 s of simulated time.
 
 Observation (a Dict, by ``obs`` mode): ``wl`` → writhe + laplacian, ``w`` → writhe,
 ``pos`` → positions (the same landmark points as the Laplacian graph, world frame, metres).
@@ -67,13 +69,16 @@ class HoldingEnv(gym.Env):
         obs: observation mode ``wl``, ``w`` or ``pos``.
         noise_sigma: perception noise on the humanoid skeleton points, metres (>= 0).
         max_steps: episode length T_max.
-        action_scale: radians of target change per unit action.
+        action_scale: radians of target change per unit action (``delta`` actions).
         reward_params: the reward's β1, β2, Γ_ref.
         controller: low-level controller settings.
         placement: centre/size of the placement square (defaults per scenario).
         start_pose: name of the arms' start pose in ``wam.sim.baxter.POSES``.
         laplacian_graph: ``step`` (Delaunay graph of the current points every step) or
             ``episode`` (the graph of the episode's first observation, kept for the episode).
+        action: ``delta`` (targets relative to the current joint angles) or ``absolute``
+            (relative to the episode's start joint angles, ±1 spanning each joint's range);
+            see ``wam.envs.policy_io.ACTIONS``.
         domain: what varies per episode (``wam.envs.domain.Domain`` or a mapping); default the
             paper's protocol (placement in the square and the wave phase only).
         water: how the water holds the person: ``anchor`` (soft weld to the wave) or
@@ -102,13 +107,14 @@ class HoldingEnv(gym.Env):
         placement: Placement | dict[str, Any] | None = None,
         start_pose: str = "spawn",
         laplacian_graph: str = "step",
+        action: str = "delta",
         domain: Domain | dict[str, Any] | None = None,
         water: str = "anchor",
         render_mode: str | None = None,
         render_size: tuple[int, int] = (480, 640),
         scene_factory: Callable[..., Scene] = Scene,
     ) -> None:
-        self.policy_io = PolicyIO(scenario, obs, action_scale, laplacian_graph)
+        self.policy_io = PolicyIO(scenario, obs, action_scale, laplacian_graph, action)
         if not (noise_sigma >= 0.0 and np.isfinite(noise_sigma)):
             raise ValueError(f"noise_sigma={noise_sigma!r} must be a finite number >= 0 (metres)")
         if max_steps < 1:
@@ -125,6 +131,7 @@ class HoldingEnv(gym.Env):
         self.noise_sigma, self.max_steps = float(noise_sigma), int(max_steps)
         self.action_scale = float(action_scale)
         self.laplacian_graph = laplacian_graph
+        self.action = action
         self.reward_params = reward_params or RewardParams()
         self.body = _as_body(body)
         self.domain = from_dict(domain) if isinstance(domain, dict) else (domain or Domain())
@@ -214,7 +221,8 @@ class HoldingEnv(gym.Env):
         return obs, info
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
-        """Move the arms towards ``J + scale·a`` and score the resulting hold."""
+        """Move the arms towards the action's joint targets (``J + scale·a`` for ``delta``,
+        ``J0 + a·(upper − lower)/2`` for ``absolute``) and score the resulting hold."""
         if self._last_obs is None:
             raise RuntimeError("call reset() before step()")
         target = self.policy_io.targets(self.scene.arm_qpos(), action, self.scene.lower,

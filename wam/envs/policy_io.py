@@ -6,12 +6,16 @@ into exactly the same joint targets, or the deployed policy is not the trained o
 is that boundary, used by both:
 
 - ``check_policy_settings``: the settings a policy is trained with and deployed with
-  (scenario, observation mode, action scale, Laplacian graph), checked alike;
+  (scenario, observation mode, action scale, Laplacian graph, action parameterisation),
+  checked alike;
 - ``observation_shapes``: the observation's keys and array shapes (``SHAPES`` per scenario);
 - ``PolicyIO.observe``: representation → observation, remembering the episode's Laplacian
   graph when ``laplacian_graph="episode"`` (``reset`` forgets it);
-- ``PolicyIO.targets``: action → joint targets, ``clip(q + scale·clip(a, -1, 1), lower,
-  upper)``.
+- ``PolicyIO.targets``: action → joint targets by the parameterisation ``action`` (``ACTIONS``):
+  ``delta`` (the paper's) ``clip(q + scale·clip(a, -1, 1), lower, upper)`` relative to the
+  measured joint angles ``q``; ``absolute`` ``clip(q0 + clip(a, -1, 1)·(upper − lower)/2,
+  lower, upper)`` relative to the episode's first measured joint angles ``q0``, remembered at
+  the episode's first ``targets`` call (``reset`` forgets it, as it forgets the graph).
 
 Where the curves come from (the simulated scene, or forward kinematics and a perceived
 skeleton) and what is done with the targets (the simulated controller, or the robot) stay with
@@ -31,9 +35,22 @@ SHAPES = {
 """Per scenario, the Writhe matrix's shape and that of the landmark points (Laplacian
 coordinates and positions)."""
 
+ACTIONS = ("delta", "absolute")
+"""How an action ``a`` (clipped to ``[-1, 1]^14``) becomes the 14 joint targets.
+
+``delta`` (the paper's): ``clip(q + action_scale·a, lower, upper)``, a change of the measured
+joint angles ``q``. ``absolute``: ``clip(q0 + a·(upper − lower)/2, lower, upper)``, a posture:
+``q0`` is the episode's first measured joint angles, so a zero action holds the start posture
+and ±1 spans each joint's whole range (``action_scale`` is not used).
+
+Why both: with delta targets the same action sequence gives the same motion whatever is seen;
+absolute targets make each action a posture. The diagnosis (``docs/diagnosis.md``) asks
+whether that changes the policy's use of perception.
+"""
+
 
 def check_policy_settings(scenario: str, obs: str, action_scale: float,
-                          laplacian_graph: str) -> None:
+                          laplacian_graph: str, action: str = "delta") -> None:
     """Check the settings a policy is trained with and must be deployed with.
 
     Args:
@@ -41,6 +58,7 @@ def check_policy_settings(scenario: str, obs: str, action_scale: float,
         obs: an observation mode of ``representation.OBS_MODES``.
         action_scale: radians of target change per unit action, in (0, 1].
         laplacian_graph: one of ``representation.GRAPHS``.
+        action: the action parameterisation, one of ``ACTIONS``.
 
     Raises:
         ValueError: one line naming the bad value and what is allowed.
@@ -55,6 +73,8 @@ def check_policy_settings(scenario: str, obs: str, action_scale: float,
     if laplacian_graph not in representation.GRAPHS:
         raise ValueError(f"laplacian_graph={laplacian_graph!r} is not known; allowed: "
                          f"{', '.join(representation.GRAPHS)}")
+    if action not in ACTIONS:
+        raise ValueError(f"action={action!r} is not known; allowed: {', '.join(ACTIONS)}")
 
 
 def observation_shapes(scenario: str, obs: str) -> dict[str, tuple[int, ...]]:
@@ -79,28 +99,37 @@ class PolicyIO:
     Args:
         scenario: ``upright`` or ``horizontal`` (chooses the representation builder).
         obs: observation mode ``wl``, ``w`` or ``pos``.
-        action_scale: radians of target change per unit action.
+        action_scale: radians of target change per unit action (``delta`` actions).
         laplacian_graph: ``step`` (the Delaunay graph of the current points at every step) or
             ``episode`` (the graph of the episode's first observation, kept until ``reset``).
+        action: ``delta`` (targets relative to the measured joint angles) or ``absolute``
+            (targets relative to the episode's first measured joint angles, kept until
+            ``reset``); see ``ACTIONS``.
 
     Raises:
         ValueError: a bad setting (``check_policy_settings``).
     """
 
     def __init__(self, scenario: str, obs: str, action_scale: float,
-                 laplacian_graph: str = "step") -> None:
-        check_policy_settings(scenario, obs, action_scale, laplacian_graph)
+                 laplacian_graph: str = "step", action: str = "delta") -> None:
+        check_policy_settings(scenario, obs, action_scale, laplacian_graph, action)
         self.scenario, self.obs_mode = scenario, obs
         self.action_scale = float(action_scale)
         self.laplacian_graph = laplacian_graph
+        self.action = action
         self.build = representation.BUILDERS[scenario]
         self.shapes = observation_shapes(scenario, obs)
         self.graph: np.ndarray | None = None
         """The episode's Laplacian graph (``episode`` mode, after the first observation)."""
+        self.q0: np.ndarray | None = None
+        """The episode's first measured joint angles (``absolute`` actions, after the first
+        ``targets`` call)."""
 
     def reset(self) -> None:
-        """Start a new episode: the next observation fixes a new graph (``episode`` mode)."""
+        """Start a new episode: the next observation fixes a new graph (``episode`` mode) and
+        the next ``targets`` call a new reference posture (``absolute`` actions)."""
         self.graph = None
+        self.q0 = None
 
     def observation(self, rep: representation.Representation, graph: np.ndarray | None
                     ) -> tuple[dict[str, np.ndarray], np.ndarray | None]:
@@ -132,7 +161,11 @@ class PolicyIO:
 
     def targets(self, q: np.ndarray, action: np.ndarray, lower: np.ndarray,
                 upper: np.ndarray) -> np.ndarray:
-        """The joint targets of an action: ``clip(q + scale·clip(a, -1, 1), lower, upper)``.
+        """The joint targets of an action (``ACTIONS``).
+
+        ``delta``: ``clip(q + scale·clip(a, -1, 1), lower, upper)``. ``absolute``:
+        ``clip(q0 + clip(a, -1, 1)·(upper − lower)/2, lower, upper)``, where ``q0`` is the
+        ``q`` of the episode's first call (kept in ``self.q0`` until ``reset``).
 
         Args:
             q: the 14 measured joint angles (rad).
@@ -150,4 +183,8 @@ class PolicyIO:
         a = np.clip(np.asarray(action, dtype=float).reshape(len(q)), -1.0, 1.0)
         if not np.isfinite(a).all():
             raise ValueError(f"action must be finite, got {a.tolist()}")
-        return np.clip(q + self.action_scale * a, lower, upper)
+        if self.action == "delta":
+            return np.clip(q + self.action_scale * a, lower, upper)
+        if self.q0 is None:
+            self.q0 = np.array(q, dtype=float)
+        return np.clip(self.q0 + a * (upper - lower) / 2, lower, upper)
