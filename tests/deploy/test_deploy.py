@@ -30,20 +30,23 @@ TRAIN = ["train=smoke", "train.episodes=4", "train.eval_episodes=0",
          "algo.batch_size=40"]
 RUNS = {"wl": "t/upright-standard-wl-sigma0.0", "w": "t/upright-standard-w-sigma0.0",
         "pos": "t/upright-standard-pos-sigma0.0", "horizontal": "t/horizontal-standard-w-sigma0.0",
-        "wl-episode-graph": "e/upright-standard-wl-sigma0.0"}
+        "wl-episode-graph": "e/upright-standard-wl-sigma0.0",
+        "wl-absolute": "a/upright-standard-wl-sigma0.0"}
 """The readable part of each run's config folder (the rest is its config's hash)."""
 
 
 @pytest.fixture(scope="session")
 def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """Tiny trained runs (three training processes in parallel): upright wl/w/pos, horizontal
-    w, and upright wl with the episode-long Laplacian graph."""
+    """Tiny trained runs (four training processes in parallel): upright wl/w/pos, horizontal
+    w, upright wl with the episode-long Laplacian graph, and upright wl with absolute
+    actions."""
     root = tmp_path_factory.mktemp("runs")
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
     commands = [
         ["-m", f"runs_root={root}", "experiment=t", *TRAIN, "obs=wl,w,pos"],
         [f"runs_root={root}", "experiment=t", *TRAIN, "scenario=horizontal", "obs=w"],
         [f"runs_root={root}", "experiment=e", *TRAIN, "env.laplacian_graph=episode"],
+        [f"runs_root={root}", "experiment=a", *TRAIN, "env.action=absolute"],
     ]
     procs = [subprocess.Popen([sys.executable, "-m", "wam.run", *cmd],
                               cwd=root, env=env, stdout=subprocess.PIPE,
@@ -102,7 +105,9 @@ def inputs() -> tuple[dict[str, float], dict[str, list[float]]]:
 
 @pytest.mark.parametrize("run", list(RUNS))
 def test_controller_reproduces_env_pipeline(runs: dict[str, Path], run: str) -> None:
-    """Whole episodes: same observations and joint targets as HoldingEnv + model.predict.
+    """Whole episodes: same observations and joint targets as HoldingEnv + model.predict
+    (delta targets ``q + scale·a``; absolute ones ``q0 + a·(upper − lower)/2`` about the
+    episode's first joint angles ``q0``, computed here independently of ``PolicyIO``).
 
     The horizontal run observes Writhe only: its Laplacian graph is ill-posed for the simulated
     humanoid (coplanar, regularly spaced curve points), so rounding-level differences between
@@ -114,8 +119,11 @@ def test_controller_reproduces_env_pipeline(runs: dict[str, Path], run: str) -> 
     env = HoldingEnv(**env_kwargs(cfg))
     _fresh_kinematics(env)
     scene, scale = env.unwrapped.scene, float(cfg.env.action_scale)
-    assert (ctrl.scenario, ctrl.obs_mode, ctrl.action_scale, ctrl.laplacian_graph) == (
-        cfg.scenario.name, cfg.obs.name, scale, cfg.env.laplacian_graph)
+    assert (ctrl.scenario, ctrl.obs_mode, ctrl.action_scale, ctrl.laplacian_graph,
+            ctrl.action) == (cfg.scenario.name, cfg.obs.name, scale, cfg.env.laplacian_graph,
+                             cfg.env.action)
+    assert env.action == ctrl.action == ("absolute" if run == "wl-absolute" else "delta")
+    half = (scene.upper - scene.lower) / 2
     np.testing.assert_array_equal(ctrl.lower, scene.lower)
     np.testing.assert_array_equal(ctrl.upper, scene.upper)
     worst = 0.0
@@ -123,12 +131,16 @@ def test_controller_reproduces_env_pipeline(runs: dict[str, Path], run: str) -> 
         obs, _ = env.reset(seed=seed)
         ctrl.reset()
         state, start = None, np.array([True])
-        for _ in range(10):
+        for t in range(10):
             action, state = model.predict(obs, state=state, episode_start=start,
                                           deterministic=True)
             start = np.array([False])
             q, skeleton = _sim_inputs(env)
-            expected = np.clip(q + scale * np.clip(action, -1, 1), scene.lower, scene.upper)
+            if t == 0:
+                q0 = q.copy()
+            a = np.clip(action, -1, 1)
+            expected = np.clip(q0 + a * half if ctrl.action == "absolute" else q + scale * a,
+                               scene.lower, scene.upper)
             mine = ctrl.observe(q, skeleton)
             assert sorted(mine) == sorted(obs)
             for key, value in obs.items():

@@ -63,8 +63,9 @@ def test_onnx_and_torch_controllers_agree_over_whole_episodes(exported: dict[str
     torch_ctrl = HoldingController.load(run)
     onnx_ctrl = HoldingController.load(exported[name])
     assert (onnx_ctrl.scenario, onnx_ctrl.obs_mode, onnx_ctrl.action_scale,
-            onnx_ctrl.laplacian_graph) == (torch_ctrl.scenario, torch_ctrl.obs_mode,
-                                           torch_ctrl.action_scale, torch_ctrl.laplacian_graph)
+            onnx_ctrl.laplacian_graph, onnx_ctrl.action) == (
+        torch_ctrl.scenario, torch_ctrl.obs_mode, torch_ctrl.action_scale,
+        torch_ctrl.laplacian_graph, torch_ctrl.action)
     assert onnx_ctrl.model.settings["max_steps"] == int(cfg.env.max_steps)
     env = HoldingEnv(**env_kwargs(cfg))
     scale, worst, steps = float(cfg.env.action_scale), 0.0, 0
@@ -125,8 +126,9 @@ def test_metadata_carries_the_settings(exported: dict[str, Path]) -> None:
     cfg = load_run_config(SHIPPED["horizontal"] / "config.yaml")
     assert meta["format"] == FORMAT
     assert (meta["scenario"], meta["obs"], meta["action_scale"], meta["laplacian_graph"],
-            meta["max_steps"]) == ("horizontal", "wl", float(cfg.env.action_scale),
-                                   str(cfg.env.laplacian_graph), int(cfg.env.max_steps))
+            meta["action"], meta["max_steps"]) == (
+        "horizontal", "wl", float(cfg.env.action_scale), str(cfg.env.laplacian_graph), "delta",
+        int(cfg.env.max_steps))
     assert meta["inputs"] == ["laplacian", "writhe"]
     assert [i.name for i in model.graph.input] == ["laplacian", "writhe", "h", "c"]
     assert [o.name for o in model.graph.output] == ["action", "h_out", "c_out"]
@@ -141,6 +143,43 @@ def test_metadata_carries_the_settings(exported: dict[str, Path]) -> None:
 def test_bad_metadata_is_rejected(meta: dict[str, str], message: str) -> None:
     with pytest.raises(ValueError, match=message):
         parse_metadata(meta, "x.onnx")
+
+
+OLD_SETTINGS = {"scenario": "upright", "obs": "wl", "action_scale": 0.5,
+                "laplacian_graph": "step", "max_steps": 10}
+"""The settings of a file exported before ``action`` existed."""
+
+
+def test_metadata_without_action_means_delta() -> None:
+    old = {METADATA_KEY: json.dumps({"format": FORMAT, **OLD_SETTINGS, "inputs": ["writhe"]})}
+    assert parse_metadata(old, "old.onnx")["action"] == "delta"
+    new = {METADATA_KEY: json.dumps({"format": FORMAT, **OLD_SETTINGS, "action": "absolute",
+                                     "inputs": ["writhe"]})}
+    assert parse_metadata(new, "new.onnx")["action"] == "absolute"
+
+
+@pytest.mark.parametrize("action", [None, "delta", "absolute"])
+def test_exported_action_is_the_controllers(tmp_path: Path, action: str | None) -> None:
+    """A file without ``action`` (an older export) runs delta actions; one with it, its own:
+    the first step's targets are ``q + scale·a`` or ``q0 + a·(upper − lower)/2``."""
+    torch_ctrl = HoldingController.load(SHIPPED["upright"])
+    settings = dict(OLD_SETTINGS) if action is None else {**OLD_SETTINGS, "action": action}
+    path = tmp_path / "p.onnx"
+    export_actor(torch_ctrl.model.policy, settings, path)
+    ctrl = HoldingController.load(path)
+    assert ctrl.action == (action or "delta")
+    env = HoldingEnv()
+    env.reset(seed=4)
+    q, skeleton = _sim_inputs(env)
+    a, _ = ctrl.model.predict(ctrl.observe(q, skeleton), episode_start=np.array([True]))
+    a = np.clip(np.asarray(a, dtype=float), -1.0, 1.0)
+    assert np.abs(a).max() > 0.05  # large enough for the two rules to differ
+    half = (ctrl.upper - ctrl.lower) / 2  # > action_scale for every joint
+    expected = q + a * half if ctrl.action == "absolute" else q + 0.5 * a
+    np.testing.assert_allclose(ctrl.step_array(q, skeleton, reset=True),
+                               np.clip(expected, ctrl.lower, ctrl.upper), rtol=0, atol=1e-12)
+    if ctrl.action == "absolute":
+        np.testing.assert_array_equal(ctrl.policy_io.q0, q)
 
 
 def test_onnx_policy_refuses_stochastic_actions(exported: dict[str, Path]) -> None:

@@ -11,8 +11,8 @@ returned joint targets are joint angles, which need no frame.
 
 The observation and the joint targets are made by the piece ``HoldingEnv`` makes them with,
 ``wam.envs.policy_io.PolicyIO`` (same representation builder, same keys per observation mode,
-float32, the same episode-graph memory and action → target rule); perception noise of the
-training config is not added — a real sensor brings its own.
+float32, the same episode-graph memory and action → target rule, ``delta`` or ``absolute``);
+perception noise of the training config is not added — a real sensor brings its own.
 """
 
 from __future__ import annotations
@@ -215,11 +215,15 @@ class HoldingController:
         action_scale: radians of target change per unit action (the training env's).
         laplacian_graph: ``step`` or ``episode`` (the training env's; see ``HoldingEnv``): with
             ``episode`` the first step after ``reset`` fixes the Laplacian graph.
+        action: ``delta`` or ``absolute`` (the training env's; see
+            ``wam.envs.policy_io.ACTIONS``): with ``absolute`` the joint angles of the first
+            step after ``reset`` are the posture the actions are relative to.
     """
 
     def __init__(self, model: RecurrentPPO | OnnxPolicy, scenario: str, obs_mode: str,
-                 action_scale: float, laplacian_graph: str = "step") -> None:
-        self.policy_io = PolicyIO(scenario, obs_mode, action_scale, laplacian_graph)
+                 action_scale: float, laplacian_graph: str = "step",
+                 action: str = "delta") -> None:
+        self.policy_io = PolicyIO(scenario, obs_mode, action_scale, laplacian_graph, action)
         expected = self.policy_io.shapes
         space = getattr(model.observation_space, "spaces", {})
         actual = {k: tuple(s.shape) for k, s in space.items()}
@@ -229,6 +233,7 @@ class HoldingController:
         self.model = model
         self.scenario, self.obs_mode, self.action_scale = scenario, obs_mode, float(action_scale)
         self.laplacian_graph = laplacian_graph
+        self.action = action
         self.kinematics = BaxterKinematics()
         self.lower, self.upper = self.kinematics.lower, self.kinematics.upper
         self._state: Any = None
@@ -252,7 +257,7 @@ class HoldingController:
             onnx_policy = OnnxPolicy(policy_path)
             s = onnx_policy.settings
             return cls(onnx_policy, s["scenario"], s["obs"], s["action_scale"],
-                       s["laplacian_graph"])
+                       s["laplacian_graph"], s["action"])
 
         from wam.agents.storage import load_model  # torch: not on the ONNX path
 
@@ -260,10 +265,12 @@ class HoldingController:
         cfg = load_run_config(config)
         model = load_model(cfg, zip_path)
         return cls(model, str(cfg.scenario.name), str(cfg.obs.name), float(cfg.env.action_scale),
-                   str(cfg.env.laplacian_graph))
+                   str(cfg.env.laplacian_graph), str(cfg.env.action))
 
     def reset(self) -> None:
-        """Start a new episode: the next step sees a cleared LSTM state."""
+        """Start a new episode: the next step sees a cleared LSTM state and fixes the
+        episode's Laplacian graph (``episode`` graph) and reference posture (``absolute``
+        actions)."""
         self._state = None
         self._episode_start = True
         self.policy_io.reset()

@@ -80,7 +80,8 @@ def export_onnx(policy_path: str | Path, out: str | Path,
     cfg = load_run_config(config)
     settings = {"scenario": ctrl.scenario, "obs": ctrl.obs_mode,
                 "action_scale": ctrl.action_scale, "laplacian_graph": ctrl.laplacian_graph,
-                "max_steps": int(cfg.env.max_steps), "source": str(zip_path)}
+                "action": ctrl.action, "max_steps": int(cfg.env.max_steps),
+                "source": str(zip_path)}
     policy = getattr(ctrl.model, "policy", None)
     if policy is None:
         raise ValueError(f"policy={policy_path} is an ONNX file already; allowed: a run "

@@ -13,7 +13,8 @@ preprocessing it holds, LSTM, actor latent, mean head), so it computes what
 ``RecurrentPPO.predict(..., deterministic=True)`` computes. Everything the controller needs to
 rebuild observations from measurements rides in the file as ONNX ``metadata_props``: one key
 ``METADATA_KEY`` whose value is a JSON object with the fields ``SETTINGS`` (scenario, obs
-mode, action scale, Laplacian graph mode, episode length ``max_steps``) and ``format``,
+mode, action scale, Laplacian graph mode, action parameterisation ``action``, episode length
+``max_steps``; a file exported before a field existed gets ``ADDED_SETTINGS``) and ``format``,
 ``inputs``, ``lstm_layers``, ``lstm_hidden``, ``source``. One file is the whole deployment.
 
 ``OnnxPolicy`` has the part of ``RecurrentPPO``'s interface ``HoldingController`` uses
@@ -35,8 +36,11 @@ METADATA_KEY = "wam"
 """The ``metadata_props`` key holding the JSON settings."""
 FORMAT = 1
 """Version of the input/output/metadata layout; bumped when it changes."""
-SETTINGS = ("scenario", "obs", "action_scale", "laplacian_graph", "max_steps")
+SETTINGS = ("scenario", "obs", "action_scale", "laplacian_graph", "action", "max_steps")
 """Fields of the metadata that ``HoldingController`` needs besides the graph itself."""
+ADDED_SETTINGS = {"action": "delta"}
+"""Fields of ``SETTINGS`` added after policies were first exported (in the same ``FORMAT``),
+with the value the older files meant: a file without ``action`` has delta actions."""
 STATE_INPUTS = ("h", "c")
 STATE_OUTPUTS = ("h_out", "c_out")
 ACTION_OUTPUT = "action"
@@ -60,7 +64,8 @@ def parse_metadata(meta: Mapping[str, str], source: str) -> dict[str, Any]:
 
     Returns:
         The decoded JSON object (``SETTINGS`` fields typed: ``action_scale`` float,
-        ``max_steps`` int, the rest str).
+        ``max_steps`` int, the rest str; a field of ``ADDED_SETTINGS`` the file lacks has the
+        value older files meant).
 
     Raises:
         ValueError: missing or unreadable metadata, another format version, a missing field.
@@ -76,13 +81,14 @@ def parse_metadata(meta: Mapping[str, str], source: str) -> dict[str, Any]:
         found = data.get("format") if isinstance(data, dict) else None
         raise ValueError(f"{source}: metadata format={found!r} is not supported; "
                          f"allowed: {FORMAT} (re-export with this version of wam)")
+    data = {**ADDED_SETTINGS, **data}
     missing = [k for k in (*SETTINGS, "inputs") if k not in data]
     if missing:
         raise ValueError(f"{source}: metadata misses {missing[0]!r}; required: "
                          f"{', '.join((*SETTINGS, 'inputs'))}")
     data["action_scale"] = float(data["action_scale"])
     data["max_steps"] = int(data["max_steps"])
-    for key in ("scenario", "obs", "laplacian_graph"):
+    for key in ("scenario", "obs", "laplacian_graph", "action"):
         data[key] = str(data[key])
     return data
 
