@@ -53,3 +53,19 @@ def test_summarise_gaps_use_the_control_seeds() -> None:
     assert row["gap_open"] == 50.0      # closed on episodes 0-1: 100 %
     assert row["gap_shuffled"] == 100.0
     assert row["linking_shuffled"] == 0.5
+
+
+def test_reachable_is_the_scripted_delta_hold_whatever_the_runs_action() -> None:
+    """The scripted reference issues delta actions: a run with ``env.action=absolute`` gets
+    the same reachable Γ as a delta run (not the script's actions read as postures)."""
+    from wam.config import Config, validate
+    from wam.generalization import reachable
+
+    grid = load_grid({"centre": {"kind": "interpolation"}})
+    frames = []
+    for action in ("delta", "absolute"):
+        cfg = OmegaConf.structured(Config)
+        cfg.env.action = action
+        frames.append(reachable(validate(cfg), grid))
+    pd.testing.assert_frame_equal(frames[0], frames[1])
+    assert frames[0]["scripted_linking"].iloc[0] > 1.0  # the script's hold, not a failure

@@ -115,13 +115,15 @@ def generalization_protocol(cfg: DictConfig, model: RecurrentPPO,
 
 def reachable(cfg: DictConfig, grid: dict[str, Condition]) -> pd.DataFrame:
     """Rows ``REACHABLE_COLUMNS``: the scripted reference hold's final Γ per condition, on a
-    still body at the square's centre (or the condition's fixed offset), without drift."""
+    still body at the square's centre (or the condition's fixed offset), without drift. The
+    script issues delta actions (``wam.envs.scripted``), so its env has ``action="delta"``
+    whatever the run's ``env.action``: the reference is the same for every run."""
     rows = []
     for condition in grid.values():
         domain = dataclasses.replace(condition.domain, drift_prob=0.0, amplitude=None,
                                      period=None)
         kwargs = dict(condition_kwargs(cfg, condition), domain=domain,
-                      motion=MotionParams(name="still"))
+                      motion=MotionParams(name="still"), action="delta")
         env = HoldingEnv(**kwargs)
         script = scripted_policy(env.scenario, env.action_scale, env.start_qpos)
         offset = list(domain.offset) if domain.offset is not None else [0.0, 0.0]
