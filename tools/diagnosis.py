@@ -23,7 +23,7 @@ from wam.generalization import summarise
 
 SHOWN = ("obs.name", "domain.name", "algo.obs_norm", "algo.critic", "algo.memory",
          "algo.n_steps", "algo.batch_size", "algo.n_epochs", "algo.ent_coef", "algo.initial_std",
-         "algo.learning_rate", "algo.lr_schedule", "env.action_scale")
+         "algo.learning_rate", "algo.lr_schedule", "env.action_scale", "env.action")
 
 
 def explained_variance(run: Path) -> float:
