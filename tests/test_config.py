@@ -329,3 +329,35 @@ def test_every_domain_composes_validates_and_builds(compose_cfg, name: str) -> N
     domain = domain_of(validate(compose_cfg(f"domain={name}")))
     assert domain.name == name
     assert domain.is_paper == (name == "paper")
+
+
+def test_a_curriculum_needs_a_randomised_domain(compose_cfg) -> None:
+    """``domain.curriculum`` validates on ``wide`` and ``drift`` (not the paper's protocol)
+    and is refused, in one line, on ``paper`` and outside [0, 1]."""
+    from wam.config import domain_of
+
+    for name in ("wide", "drift"):
+        domain = domain_of(validate(compose_cfg(f"domain={name}", "domain.curriculum=0.5")))
+        assert domain.curriculum == 0.5 and not domain.is_paper
+    for overrides in (["domain.curriculum=0.5"], ["domain=wide", "domain.curriculum=1.5"]):
+        with pytest.raises(ConfigError) as info:
+            validate(compose_cfg(*overrides))
+        assert str(info.value).startswith("domain.curriculum=") and "\n" not in str(info.value)
+        assert "allowed" in str(info.value)
+
+
+def test_curriculum_zero_keeps_the_identity(compose_cfg) -> None:
+    """A config with ``domain.curriculum=0`` hashes as one made before the key existed; a
+    curriculum is another run."""
+    from wam.runs.identity import config_hash
+
+    for base in ([], ["domain=wide"]):
+        new = validate(compose_cfg(*base))
+        old = OmegaConf.to_container(new, resolve=True)
+        assert isinstance(old, dict)
+        del old["domain"]["curriculum"]
+        assert config_hash(old) == config_hash(new)
+        assert config_hash(validate(compose_cfg(*base, "domain.curriculum=0.0"))) == \
+            config_hash(new)
+    assert config_hash(validate(compose_cfg("domain=wide", "domain.curriculum=0.5"))) != \
+        config_hash(validate(compose_cfg("domain=wide")))

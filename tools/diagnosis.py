@@ -21,9 +21,9 @@ from omegaconf import OmegaConf
 from wam.config import Config, load_run_config
 from wam.generalization import summarise
 
-SHOWN = ("obs.name", "domain.name", "algo.obs_norm", "algo.critic", "algo.memory",
-         "algo.n_steps", "algo.batch_size", "algo.n_epochs", "algo.ent_coef", "algo.initial_std",
-         "algo.learning_rate", "algo.lr_schedule", "env.action_scale")
+SHOWN = ("obs.name", "domain.name", "domain.curriculum", "algo.obs_norm", "algo.critic",
+         "algo.memory", "algo.n_steps", "algo.batch_size", "algo.n_epochs", "algo.ent_coef",
+         "algo.initial_std", "algo.learning_rate", "algo.lr_schedule", "env.action_scale")
 
 
 def explained_variance(run: Path) -> float:

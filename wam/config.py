@@ -127,6 +127,7 @@ class DomainConf:
     drift_distance: list[float] = field(default_factory=lambda: [0.0, 0.0])
     drift_duration: float = 1.0
     drift_steps: list[int] = field(default_factory=lambda: [2, 6])
+    curriculum: float = 0.0
 
 
 LR_SCHEDULES = ("constant", "linear")
@@ -241,12 +242,15 @@ def domain_of(cfg: DictConfig) -> Domain:
         raise ConfigError(str(err)) from None
     _check(domain.is_paper or cfg.scenario.name == "upright", "domain", domain.name,
            "paper for scenario=horizontal (the randomised ranges are the upright person's)")
+    _check(domain.curriculum == 0.0 or not (domain.is_paper and domain.square is None),
+           "domain.curriculum", domain.curriculum, "0 for a domain that randomises nothing "
+           "beyond the paper's protocol (a curriculum widens a domain's ranges from the paper's)")
     return domain
 
 
 ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant",
               "algo.obs_norm": "none", "algo.critic": "shared", "algo.memory": "lstm",
-              "domain.name": "paper", "env.water": "anchor"}
+              "domain.name": "paper", "env.water": "anchor", "domain.curriculum": 0.0}
 """Keys added to the schema after runs were first made, with the value those older runs used
 implicitly (which need not be today's default)."""
 

@@ -26,9 +26,9 @@ import torch
 from omegaconf import DictConfig
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from wam.agents.callbacks import TrainingMonitor
+from wam.agents.callbacks import TrainingMonitor, curriculum_difficulty
 from wam.agents.factory import build_model, env_kwargs, make_vec_env
-from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS, truncate_csv
+from wam.agents.logs import EVAL_FIELDS, episode_fields, truncate_csv
 from wam.agents.rollout import run_episodes
 from wam.agents.storage import PolicyFileError, checkpoint_timesteps, load_model
 from wam.cli import run_checked
@@ -147,10 +147,15 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
     seed = int(cfg.seed)
     torch.set_num_threads(int(cfg.train.torch_threads))
     venv = make_vec_env(kwargs, cfg.algo.n_envs, seed * 100_003 + done, cfg.algo.vec_env)
+    curriculum = float(cfg.domain.curriculum)
+    if curriculum > 0.0:  # before the first reset (learn's), which draws the first episodes
+        venv.env_method("set_difficulty",
+                        curriculum_difficulty(done, cfg.train.episodes, curriculum))
     if resume:
         model = load_model(cfg, resume[0], venv, str(run_dir / "tb"), optimizer=True,
                            num_timesteps=checkpoint_timesteps(resume[1]))
-        for name, fields in (("episodes.csv", EPISODE_FIELDS), ("online_eval.csv", EVAL_FIELDS)):
+        for name, fields in (("episodes.csv", episode_fields(curriculum > 0.0)),
+                             ("online_eval.csv", EVAL_FIELDS)):
             truncate_csv(run_dir / name, fields, done)
         print(f"resuming {run_dir} from episode {done}")
     else:
@@ -166,7 +171,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
     monitor = TrainingMonitor(
         run_dir, cfg.train.episodes, done, cfg.train.checkpoint_every, cfg.train.eval_every,
         online_eval if cfg.train.eval_episodes > 0 else None, wall_offset, stop,
-        cfg.train.progress)
+        cfg.train.progress, curriculum)
     remaining = (cfg.train.episodes - done) * cfg.env.max_steps
     try:
         if remaining > 0:
@@ -188,6 +193,8 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
     with atomic_path(run_dir / "final_model.zip") as tmp:
         model.save(tmp)
     t0 = time.perf_counter()
+    if curriculum > 0.0:  # the final evaluation is on the full domain
+        venv.env_method("set_difficulty", 1.0)
     records = run_episodes(model, venv, FINAL_EVAL_SEED, cfg.train.final_eval_episodes)
     venv.close()
     summary = {

@@ -35,3 +35,6 @@ drift_prob: 0.5
 drift_distance: [0.0, 0.15]     # m
 drift_duration: 1.0             # s
 drift_steps: [2, 6]             # env steps (0-based) after whose arm move the drift comes
+# curriculum: fraction of train.episodes over which every range widens linearly from the paper's
+# protocol (difficulty 0) to the ranges above (difficulty 1); 0 = none. E.g. domain.curriculum=0.5.
+curriculum: 0.0

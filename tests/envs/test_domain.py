@@ -144,3 +144,128 @@ def test_paper_env_is_unchanged_by_the_domain_argument() -> None:
         assert ra == rb
     for k in oa:
         np.testing.assert_array_equal(oa[k], ob[k])
+
+
+# --- curriculum (Domain.at, HoldingEnv.set_difficulty) ------------------------------------------
+
+STANDARD, WAVES = make_params("standard"), MotionParams()
+PAPER_SQUARE = 0.4
+
+
+def test_at_difficulty_one_is_the_domain_itself() -> None:
+    assert WIDE.at(1.0, STANDARD, PAPER_SQUARE, WAVES) is WIDE
+
+
+def test_at_difficulty_zero_is_the_paper_protocol() -> None:
+    """Every wide range holds the paper's value, so at 0 nothing is left to randomise: the
+    square is the scenario's, no drift, and the draws are the paper domain's, draw for draw."""
+    paper = WIDE.at(0.0, STANDARD, PAPER_SQUARE, WAVES)
+    assert paper.square is None and paper.drift_prob == 0.0
+    assert paper.body == {} and paper.name == "wide"
+    assert (paper.dz, paper.yaw, paper.roll, paper.pitch, paper.amplitude, paper.period) == \
+        (None,) * 6
+    for seed in range(5):
+        a = sample(paper, np.random.default_rng(seed), STANDARD, PAPER_SQUARE, WAVES)
+        b = sample(Domain(), np.random.default_rng(seed), STANDARD, PAPER_SQUARE, WAVES)
+        assert a.record == b.record and a.body is STANDARD and a.drift is None
+        assert a.condition == b.condition
+
+
+def test_at_half_is_halfway_toward_the_paper_value() -> None:
+    half = WIDE.at(0.5, STANDARD, PAPER_SQUARE, WAVES)
+    assert half.square == pytest.approx(0.45)
+    assert half.drift_prob == pytest.approx(0.25)
+    assert half.drift_distance == WIDE.drift_distance  # only the probability is scaled
+    assert half.dz == pytest.approx((-0.025, 0.025))
+    assert half.pitch == pytest.approx((-0.25, 0.025))
+    assert half.amplitude == pytest.approx((0.0625, 0.1325))  # toward 0.125 m
+    assert half.period == pytest.approx((3.5, 5.0))  # toward 4 s
+    h = STANDARD.height
+    assert half.body["height"] == pytest.approx((h + 0.5 * (1.5 - h), h + 0.5 * (2.0 - h)))
+    assert half.name == "wide" and half.drift_steps == WIDE.drift_steps
+
+
+def test_at_clips_the_paper_value_into_the_range() -> None:
+    """A range without the paper's value shrinks toward its nearest end, and stays a range at 0
+    (the paper's value is not in the domain)."""
+    d = Domain(dz=(0.02, 0.06), amplitude=(0.0, 0.1), body={"mass": (100.0, 120.0)},
+               curriculum=0.5)
+    at0, half = (d.at(x, STANDARD, PAPER_SQUARE, WAVES) for x in (0.0, 0.5))
+    assert at0.dz == (0.02, 0.02) and at0.amplitude == (0.1, 0.1)
+    assert at0.body == {"mass": (100.0, 100.0)}
+    assert half.dz == pytest.approx((0.02, 0.04)) and half.amplitude == pytest.approx((0.05, 0.1))
+    assert half.curriculum == 0.5
+
+
+def test_at_keeps_the_floating_tilt_at_zero() -> None:
+    floating = MotionParams(name="floating")
+    d = Domain(roll=(-0.2, 0.2), pitch=(-0.5, 0.0)).at(0.0, STANDARD, PAPER_SQUARE, floating)
+    assert d.roll is None and d.pitch is None  # the motion's own tilt, as in the paper
+
+
+@pytest.mark.parametrize("bad", [-0.1, 1.5, math.nan])
+def test_at_refuses_a_difficulty_outside_zero_one(bad: float) -> None:
+    with pytest.raises(ValueError, match=r"^difficulty=.*allowed: 0 <= difficulty <= 1$"):
+        WIDE.at(bad, STANDARD, PAPER_SQUARE, WAVES)
+
+
+@pytest.mark.parametrize("bad, match", [
+    (dict(curriculum=1.5), r"^domain.curriculum=1.5; allowed: 0 <= fraction <= 1"),
+    (dict(curriculum=-0.2), r"^domain.curriculum=-0.2; allowed"),
+    (dict(curriculum=math.nan), r"^domain.curriculum=nan; allowed"),
+    (dict(curriculum=0.5, offset=(0.1, 0.0)), r"^domain.curriculum=0.5 with a fixed domain.off"),
+])
+def test_validate_names_a_bad_curriculum(bad: dict, match: str) -> None:
+    with pytest.raises(ValueError, match=match) as info:
+        Domain(**bad).validate(10)
+    assert "\n" not in str(info.value)
+
+
+def test_a_curriculum_is_no_randomisation_for_is_paper() -> None:
+    assert Domain(curriculum=0.5).is_paper
+    assert from_dict({"name": "wide", "curriculum": 0.5}).curriculum == 0.5
+
+
+def test_set_difficulty_changes_the_next_episodes_draws() -> None:
+    """At 0 a wide env draws the standard body, no tilt, no drift and the paper's square; back
+    at 1 the full domain again; the difficulty is recorded with a curriculum only."""
+    env = HoldingEnv(domain=dataclasses.replace(WIDE, curriculum=0.5))
+    assert env.difficulty == 1.0
+    env.set_difficulty(0.0)
+    for seed in range(3):
+        _, info = env.reset(seed=seed)
+        d = info["domain"]
+        assert d["difficulty"] == 0.0
+        assert d["body_height"] == STANDARD.height and d["body_mass"] == STANDARD.mass
+        assert d["roll"] == d["pitch"] == d["yaw"] == d["dz"] == 0.0
+        assert d["amplitude"] == WAVES.amplitude and d["period"] == WAVES.period
+        assert d["drift_step"] == -1.0
+        assert max(abs(d["offset_x"]), abs(d["offset_y"])) <= PAPER_SQUARE / 2
+        assert env.scene.humanoid.height == STANDARD.height
+    env.set_difficulty(1.0)
+    _, info = env.reset(seed=0)
+    assert info["domain"]["difficulty"] == 1.0 and info["domain"]["body_height"] != STANDARD.height
+    with pytest.raises(ValueError, match="difficulty"):
+        env.set_difficulty(2.0)
+    env.close()
+    plain = HoldingEnv(domain=WIDE)
+    _, info = plain.reset(seed=0)
+    assert "difficulty" not in info["domain"]  # no curriculum: the record is as before
+    plain.close()
+
+
+def test_difficulty_zero_env_reproduces_the_paper_env() -> None:
+    """A wide env at difficulty 0 is the paper's env, observation for observation."""
+    a, b = HoldingEnv(), HoldingEnv(domain=dataclasses.replace(WIDE, curriculum=1.0))
+    b.set_difficulty(0.0)
+    oa, ia = a.reset(seed=5)
+    ob, ib = b.reset(seed=5)
+    np.testing.assert_array_equal(ia["offset"], ib["offset"])
+    for _ in range(2):
+        oa, ra, *_ = a.step(np.full(14, 0.2))
+        ob, rb, *_ = b.step(np.full(14, 0.2))
+        assert ra == rb
+    for k in oa:
+        np.testing.assert_array_equal(oa[k], ob[k])
+    a.close()
+    b.close()

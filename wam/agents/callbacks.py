@@ -2,7 +2,10 @@
 
 Rows are appended to ``episodes.csv`` and ``online_eval.csv`` as they happen (flushed), so an
 interrupted run keeps its history; checkpoints are taken right after a policy update, when the
-weights and the episode count belong together.
+weights and the episode count belong together. With a curriculum (``domain.curriculum``) the
+training envs' difficulty is set from the episode count at the start of every rollout
+(``curriculum_difficulty``), so it depends on the config and seed only and a resumed run
+continues the same schedule.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 from tqdm import tqdm
 
-from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
+from wam.agents.logs import EVAL_FIELDS, episode_fields
 from wam.files import atomic_path, atomic_write_json
 
 
@@ -33,6 +36,23 @@ def save_checkpoint(model: object, ckpt_dir: Path, episodes: int, wall_time: flo
     return path
 
 
+def curriculum_difficulty(episodes: int, total_episodes: int, curriculum: float) -> float:
+    """The difficulty of the training domain after ``episodes`` episodes of a curriculum.
+
+    Args:
+        episodes: training episodes done.
+        total_episodes: the run's budget (``train.episodes``).
+        curriculum: the fraction of the budget over which the difficulty rises linearly from 0
+            to 1 (``domain.curriculum``); 0: no curriculum (difficulty 1 throughout).
+
+    Returns:
+        ``min(1, episodes / (curriculum · total_episodes))``, 1 without a curriculum.
+    """
+    if curriculum <= 0.0:
+        return 1.0
+    return min(1.0, episodes / (curriculum * total_episodes))
+
+
 class TrainingMonitor(BaseCallback):
     """Logs episodes, runs the online evaluation and checkpoints a RecurrentPPO run.
 
@@ -46,12 +66,14 @@ class TrainingMonitor(BaseCallback):
         wall_offset: wall time already spent before a resume (s).
         should_stop: polled every step; True stops training after a checkpoint.
         progress: show a progress bar.
+        curriculum: ``domain.curriculum`` (0: none; the envs' difficulty is left alone).
     """
 
     def __init__(self, run_dir: Path, total_episodes: int, start_episode: int,
                  checkpoint_every: int, eval_every: int,
                  online_eval: Callable[[], tuple[float, float, int]] | None,
-                 wall_offset: float, should_stop: Callable[[], bool], progress: bool) -> None:
+                 wall_offset: float, should_stop: Callable[[], bool], progress: bool,
+                 curriculum: float = 0.0) -> None:
         super().__init__()
         self.run_dir = run_dir
         self.total_episodes = total_episodes
@@ -67,13 +89,15 @@ class TrainingMonitor(BaseCallback):
         self.stopped_early = False
         self.rollout_start_episodes = start_episode
         self.rollout_start_timesteps = 0
+        self.curriculum = curriculum
+        self.difficulty: float | None = None
 
     # --- lifecycle ---------------------------------------------------------------------------
     def _on_training_start(self) -> None:
         self.t0 = time.perf_counter()
         n = self.training_env.num_envs
         self.ep_reward, self.ep_len = np.zeros(n), np.zeros(n, dtype=int)
-        self.episodes_file = self._open("episodes.csv", EPISODE_FIELDS)
+        self.episodes_file = self._open("episodes.csv", episode_fields(self.curriculum > 0.0))
         self.eval_file = self._open("online_eval.csv", EVAL_FIELDS)
         self.bar = tqdm(total=self.total_episodes, initial=self.episodes, unit="ep",
                         disable=not self.show_progress, dynamic_ncols=True)
@@ -126,6 +150,11 @@ class TrainingMonitor(BaseCallback):
     def _on_rollout_start(self) -> None:
         self.rollout_start_episodes = self.episodes
         self.rollout_start_timesteps = self.model.num_timesteps
+        if self.curriculum > 0.0:
+            d = curriculum_difficulty(self.episodes, self.total_episodes, self.curriculum)
+            if d != self.difficulty:
+                self.training_env.env_method("set_difficulty", d)
+                self.difficulty = d
         if self.eval_every > 0 and self.online_eval is not None and self.episodes >= self.next_eval:
             self._evaluate()
             while self.next_eval <= self.episodes:

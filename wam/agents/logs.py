@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from wam.envs.domain import DIFFICULTY_KEY
 from wam.envs.domain import RECORD_KEYS as DOMAIN_RECORD_KEYS
 from wam.files import atomic_path
 
@@ -18,6 +19,21 @@ OUTCOME_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_li
 EPISODE_FIELDS = [*OUTCOME_FIELDS, *DOMAIN_RECORD_KEYS]
 """Columns of ``episodes.csv``: one row per training episode, its outcome and then what its
 domain drew (``wam.envs.domain``; runs made before these existed lack them)."""
+
+
+def episode_fields(curriculum: bool = False) -> list[str]:
+    """The columns of a run's ``episodes.csv``.
+
+    Args:
+        curriculum: the run has a curriculum (``domain.curriculum > 0``): its episodes record
+            their difficulty, the last column.
+
+    Returns:
+        ``EPISODE_FIELDS``, plus ``difficulty`` with a curriculum.
+    """
+    return [*EPISODE_FIELDS, DIFFICULTY_KEY] if curriculum else list(EPISODE_FIELDS)
+
+
 EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
 """Columns of ``online_eval.csv``: one row per online evaluation."""
 
@@ -27,7 +43,7 @@ def truncate_csv(path: Path, fields: list[str], max_episode: int) -> None:
 
     Args:
         path: a log CSV of a run (nothing happens when it does not exist).
-        fields: its columns (``EPISODE_FIELDS`` or ``EVAL_FIELDS``).
+        fields: its columns (``episode_fields(...)`` or ``EVAL_FIELDS``).
         max_episode: the episode count of the checkpoint the run resumes from.
     """
     if not path.exists():

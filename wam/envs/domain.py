@@ -7,6 +7,9 @@ the paper's protocol is reproduced draw for draw. ``sample`` draws one episode's
 env's generator; the drawn values are returned flat (``record``) for ``info`` and
 ``episodes.csv``. The named domains (``paper``, ``wide``) and the units of every key are in
 ``conf/domain/``; the generalisation grid's conditions are domains too (degenerate ranges).
+
+A curriculum (``Domain.curriculum``) widens the ranges during training: ``Domain.at`` is the
+domain at a difficulty between 0 (the paper's protocol) and 1 (the domain itself).
 """
 
 from __future__ import annotations
@@ -27,6 +30,9 @@ BODY_KEYS = tuple(f.name for f in dataclasses.fields(HumanoidParams))
 RECORD_KEYS = ("offset_x", "offset_y", "phase", "dz", "yaw", "roll", "pitch", "amplitude",
                "period", "drift_step", "drift_dx", "drift_dy", *(f"body_{k}" for k in BODY_KEYS))
 """The per-episode values a randomised episode records (``info["domain"]``, ``episodes.csv``)."""
+DIFFICULTY_KEY = "difficulty"
+"""The record's curriculum difficulty (``HoldingEnv.set_difficulty``), recorded only by an env
+whose domain has a curriculum (so the logs of every other run keep their columns)."""
 
 
 @dataclass(frozen=True)
@@ -48,6 +54,8 @@ class Domain:
         drift_distance: how far it carries them (m), in a uniformly random horizontal direction.
         drift_duration: seconds over which the drift builds up.
         drift_steps: first and last env step (0-based) after whose arm move the drift may come.
+        curriculum: the fraction of the training episodes over which the ranges widen linearly
+            from the paper's protocol to their full width (``at``); 0: no curriculum.
     """
 
     name: str = "paper"
@@ -64,6 +72,7 @@ class Domain:
     drift_distance: Range = (0.0, 0.0)
     drift_duration: float = 1.0
     drift_steps: tuple[int, int] = (2, 6)
+    curriculum: float = 0.0
 
     def validate(self, max_steps: int) -> None:
         """Raise ``ValueError`` naming the first bad range and what is allowed."""
@@ -96,11 +105,72 @@ class Domain:
         if self.drift_prob > 0.0 and not 0 <= lo <= hi < max_steps:
             raise ValueError(f"domain.drift_steps={[lo, hi]!r}; allowed: 0 <= first <= last < "
                              f"env.max_steps = {max_steps}")
+        if not (isinstance(self.curriculum, int | float) and 0.0 <= self.curriculum <= 1.0):
+            raise ValueError(f"domain.curriculum={self.curriculum!r}; allowed: 0 <= fraction <= 1 "
+                             f"of the training episodes (0: no curriculum)")
+        if self.curriculum > 0.0 and self.offset is not None:
+            raise ValueError(f"domain.curriculum={self.curriculum!r} with a fixed domain.offset; "
+                             f"allowed: a curriculum only with offset=null (a uniform placement)")
 
     @property
     def is_paper(self) -> bool:
         """True when nothing beyond the paper's placement and phase is randomised."""
-        return self == Domain(name=self.name, square=self.square)
+        return self == Domain(name=self.name, square=self.square, curriculum=self.curriculum)
+
+    def at(self, difficulty: float, body: HumanoidParams, square: float,
+           motion: MotionParams) -> Domain:
+        """The domain at a curriculum difficulty: every range shrunk toward the paper's value.
+
+        A range ``(lo, hi)`` becomes ``(c + d·(lo − c), c + d·(hi − c))``, where ``c`` is the
+        value the paper's protocol uses, clipped into ``[lo, hi]``: the env's body parameter,
+        0 for ``dz``, ``yaw``, ``roll`` and ``pitch`` (the ``floating`` motion's own tilt for
+        that motion), the motion's amplitude and period for the waves. The square goes from
+        the scenario's to the domain's, ``drift_prob`` is scaled by ``d``. A range that
+        collapses onto the env's own value is dropped (``None``), so at ``d = 0`` a domain
+        whose ranges hold the paper's values is the paper's protocol, draw for draw.
+
+        Args:
+            difficulty: ``d`` in [0, 1]; 1 returns the domain itself.
+            body: the env's fixed body.
+            square: the scenario's placement square (m).
+            motion: the env's motion.
+
+        Returns:
+            The shrunk domain (same name and ``curriculum``).
+
+        Raises:
+            ValueError: ``difficulty`` outside [0, 1].
+        """
+        d = difficulty
+        if not (isinstance(d, int | float) and 0.0 <= d <= 1.0):
+            raise ValueError(f"difficulty={d!r}; allowed: 0 <= difficulty <= 1")
+        if d == 1.0:
+            return self
+        floating = motion.name == "floating"
+
+        def shrink(r: Range | None, c: float, drop: bool = True) -> Range | None:
+            if r is None:
+                return None
+            lo, hi = r
+            centre = min(max(c, lo), hi)
+            out = (centre + d * (lo - centre), centre + d * (hi - centre))
+            return None if drop and out == (c, c) else out
+
+        shrunk_body = {k: shrink(r, float(getattr(body, k))) for k, r in self.body.items()}
+        new_square = None
+        if self.square is not None:
+            new_square = square + d * (self.square - square)
+            new_square = None if new_square == square else new_square
+        # roll and pitch are applied together (a set one makes the other 0): dropped together
+        tilt = (motion.tilt_roll, motion.tilt_pitch) if floating else (0.0, 0.0)
+        roll, pitch = shrink(self.roll, tilt[0], False), shrink(self.pitch, tilt[1], False)
+        if roll in (None, (tilt[0],) * 2) and pitch in (None, (tilt[1],) * 2):
+            roll = pitch = None
+        return dataclasses.replace(
+            self, body={k: r for k, r in shrunk_body.items() if r is not None},
+            square=new_square, dz=shrink(self.dz, 0.0), yaw=shrink(self.yaw, 0.0),
+            roll=roll, pitch=pitch, amplitude=shrink(self.amplitude, motion.amplitude),
+            period=shrink(self.period, motion.period), drift_prob=d * self.drift_prob)
 
 
 @dataclass(frozen=True)

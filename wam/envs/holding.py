@@ -26,7 +26,7 @@ import numpy as np
 from gymnasium import spaces
 
 from wam.envs import representation
-from wam.envs.domain import Domain, from_dict
+from wam.envs.domain import DIFFICULTY_KEY, Domain, from_dict
 from wam.envs.domain import sample as domain_sample
 from wam.envs.policy_io import PolicyIO
 from wam.envs.reward import RewardParams, reward
@@ -136,6 +136,8 @@ class HoldingEnv(gym.Env):
         self.scene = scene_factory(self.body, *self._scene_args, water=water)
         self._scene_body = self.body
         self._drift: Drift | None = None
+        self.difficulty = 1.0
+        self._episode_domain = self.domain
         self._record: dict[str, float] = {}
         self.start_qpos = POSES[start_pose].copy()
         self.build = self.policy_io.build
@@ -183,14 +185,30 @@ class HoldingEnv(gym.Env):
             "step": self._t,
         }
 
+    def set_difficulty(self, difficulty: float) -> None:
+        """Set the curriculum difficulty of the next resets: 0 draws the paper's protocol, 1
+        (the default) the full domain (``wam.envs.domain.Domain.at``).
+
+        Args:
+            difficulty: in [0, 1].
+
+        Raises:
+            ValueError: outside [0, 1].
+        """
+        self._episode_domain = self.domain.at(float(difficulty), self.body,
+                                              self.scene.placement.square,
+                                              self.scene.motion_params)
+        self.difficulty = float(difficulty)
+
     # --- gymnasium API ---------------------------------------------------------------------
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[dict[str, np.ndarray], dict]:
         """New episode: humanoid placed uniformly in the square, random wave phase, and
-        whatever else the env's domain randomises (``info["domain"]`` has the drawn values).
+        whatever else the env's domain randomises at the current difficulty (``info["domain"]``
+        has the drawn values, and ``difficulty`` when the domain has a curriculum).
         ``options={"offset": [x, y]}`` fixes the placement offset."""
         super().reset(seed=seed)
-        draw = domain_sample(self.domain, self.np_random, self.body,
+        draw = domain_sample(self._episode_domain, self.np_random, self.body,
                              self.scene.placement.square, self.scene.motion_params)
         offset = draw.offset
         if options and "offset" in options:
@@ -202,6 +220,8 @@ class HoldingEnv(gym.Env):
         self.scene.reset(self.start_qpos, offset, draw.phase, draw.condition)
         self._drift = draw.drift
         self._record = dict(draw.record, offset_x=float(offset[0]), offset_y=float(offset[1]))
+        if self.domain.curriculum > 0.0:
+            self._record[DIFFICULTY_KEY] = self.difficulty
         self._t = 0
         self.policy_io.reset()
         rep, robot, human = self._measure()
