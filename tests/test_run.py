@@ -46,6 +46,17 @@ def copy_run(run_dir: Path, dest: Path) -> Path:
     return dest
 
 
+def copied_run(tiny_run: TinyRun, tmp_path: Path) -> tuple[Path, list[str]]:
+    """The tiny run copied to ``tmp_path/runs`` at its own relative path, and the training
+    arguments that name the copy's runs root (so a rerun finds the copy)."""
+    runs_root = tmp_path / "runs"
+    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
+        tiny_run.runs_root))
+    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
+            for a in tiny_run.args]
+    return run_dir, args
+
+
 # --- artefacts of a tiny run -------------------------------------------------------------------
 
 
@@ -286,13 +297,9 @@ def test_resumed_run_counts_only_completed_timesteps(resumed: dict[str, Any],
 
 def test_rerun_completes_a_run_killed_during_its_final_evaluation(
         cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
-    runs_root = tmp_path / "runs"
-    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
-        tiny_run.runs_root))
+    run_dir, args = copied_run(tiny_run, tmp_path)
     for name in ("summary.json", "final_model.zip"):
         (run_dir / name).unlink()
-    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
-            for a in tiny_run.args]
     proc = cli("run", *args)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((run_dir / "summary.json").read_text())
@@ -314,12 +321,8 @@ print("torch_threads", torch.get_num_threads())
 @pytest.mark.slow
 def test_resumed_run_uses_train_torch_threads(tiny_run: TinyRun, tmp_path: Path,
                                               wam_env: dict[str, str], repo_root: Path) -> None:
-    runs_root = tmp_path / "runs"
-    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
-        tiny_run.runs_root))
+    run_dir, args = copied_run(tiny_run, tmp_path)
     (run_dir / "summary.json").unlink()
-    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
-            for a in tiny_run.args]
     proc = subprocess.run([sys.executable, "-c", THREADS_SCRIPT, *args,
                            "train.torch_threads=1"], cwd=repo_root, env=wam_env,
                           capture_output=True, text=True, timeout=300)
@@ -385,13 +388,9 @@ def test_second_process_on_a_locked_run_exits_with_one_line(cli: Cli, tiny_run: 
                                                             tmp_path: Path) -> None:
     from wam.runs.lock import BUSY_EXIT, run_lock
 
-    runs_root = tmp_path / "runs"
-    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
-        tiny_run.runs_root))
+    run_dir, args = copied_run(tiny_run, tmp_path)
     (run_dir / "summary.json").unlink()
     before = snapshot(run_dir)
-    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
-            for a in tiny_run.args]
     with run_lock(run_dir):
         proc = cli("run", *args)
         after = snapshot(run_dir)
@@ -405,14 +404,10 @@ def test_second_process_on_a_locked_run_exits_with_one_line(cli: Cli, tiny_run: 
 def test_kill_before_the_first_checkpoint_reruns_clean(cli: Cli, tiny_run: TinyRun,
                                                        tmp_path: Path) -> None:
     """A run with logs but no checkpoint (killed early) starts over: no duplicate CSV rows."""
-    runs_root = tmp_path / "runs"
-    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
-        tiny_run.runs_root))
+    run_dir, args = copied_run(tiny_run, tmp_path)
     for name in ("summary.json", "final_model.zip"):
         (run_dir / name).unlink()
     shutil.rmtree(run_dir / "checkpoints")
-    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
-            for a in tiny_run.args]
     proc = cli("run", *args)
     assert proc.returncode == 0, proc.stderr
     assert "resuming" not in proc.stdout
@@ -428,14 +423,10 @@ def test_kill_before_the_first_checkpoint_reruns_clean(cli: Cli, tiny_run: TinyR
 
 def test_a_folder_holding_another_config_is_refused(cli: Cli, tiny_run: TinyRun,
                                                     tmp_path: Path) -> None:
-    runs_root = tmp_path / "runs"
-    run_dir = copy_run(tiny_run.run_dir, runs_root / tiny_run.run_dir.relative_to(
-        tiny_run.runs_root))
+    run_dir, args = copied_run(tiny_run, tmp_path)
     (run_dir / "summary.json").unlink()
     config = run_dir / "config.yaml"
     config.write_text(config.read_text().replace("episodes: 32", "episodes: 33"))
-    args = [a if not a.startswith("runs_root=") else f"runs_root={runs_root}"
-            for a in tiny_run.args]
     proc = cli("run", *args)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "is another config" in proc.stderr

@@ -191,6 +191,13 @@ def results(root: Path, calibration: Mapping[str, Any] | None) -> dict[str, Any]
     return out if has_water or out["cradle"] else {}
 
 
+def _table(caption: str, header: list[str], rows: list[list[str]]) -> list[str]:
+    """Markdown lines of a captioned table: the caption, a blank line, the header, the rows and
+    a closing blank line."""
+    return [caption, "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+            *("| " + " | ".join(row) + " |" for row in rows), ""]
+
+
 def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[str]:
     """The section's lines (none without results); ``files`` are the report's files, whose
     horizontal figures (``FIGURES``) are shown when written."""
@@ -248,32 +255,29 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
         lines.append("")
     policies = pd.DataFrame(res.get("policies") or [])
     if not policies.empty:
-        lines += ["Trained policies in both water models (Table II conditions, 5 × 100 "
-                  "episodes, the same seeds; success %, mean final Γ):", "",
-                  "| policy | trained with | condition | anchor | buoyant |",
-                  "|---|---|---|---|---|"]
         columns = ["experiment", "scenario", "obs", "domain", "seed", "trained_water",
                    "condition"]
+        rows = []
         for key, g in policies.groupby(columns, sort=False):
             label = dict(zip(columns, key, strict=True))
             by_water = {r.water: f"{fmt.num(r.success, 1)} % (Γ {fmt.num(r.final_linking)})"
                         for r in g.itertuples()}
-            lines.append(f"| {label['experiment']} {label['scenario']} {label['obs']} "
-                         f"{label['domain']} seed {label['seed']} | {label['trained_water']} | "
-                         f"{label['condition']} | {by_water.get('anchor', '—')} | "
-                         f"{by_water.get('buoyant', '—')} |")
-        lines.append("")
+            rows.append([f"{label['experiment']} {label['scenario']} {label['obs']} "
+                         f"{label['domain']} seed {label['seed']}", str(label["trained_water"]),
+                         str(label["condition"]), by_water.get("anchor", "—"),
+                         by_water.get("buoyant", "—")])
+        lines += _table("Trained policies in both water models (Table II conditions, 5 × 100 "
+                        "episodes, the same seeds; success %, mean final Γ):",
+                        ["policy", "trained with", "condition", "anchor", "buoyant"], rows)
     training = pd.DataFrame(res.get("training") or [])
     if not training.empty:
-        lines += ["Horizontal policies (standard body, waves) by the water they trained in "
-                  "(final evaluation of `wam.run`, deterministic episodes):", "",
-                  "| experiment | water | algo | episodes | seed | success | mean final Γ_H |",
-                  "|---|---|---|---|---|---|---|"]
-        for r in training.itertuples():
-            lines.append(f"| {r.experiment} | {r.trained_water} | {r.algo} | {r.episodes} | "
-                         f"{r.seed} | {fmt.num(r.success, 1)} % of {r.n} | "
-                         f"{fmt.num(r.final_linking)} |")
-        lines.append("")
+        lines += _table("Horizontal policies (standard body, waves) by the water they trained "
+                        "in (final evaluation of `wam.run`, deterministic episodes):",
+                        ["experiment", "water", "algo", "episodes", "seed", "success",
+                         "mean final Γ_H"],
+                        [[str(r.experiment), str(r.trained_water), str(r.algo), str(r.episodes),
+                          str(r.seed), f"{fmt.num(r.success, 1)} % of {r.n}",
+                          fmt.num(r.final_linking)] for r in training.itertuples()])
     if FIGURES[0] in files:
         lines += [f"![horizontal online evaluation]({FIGURES[0]})", "",
                   "Online evaluation of the horizontal runs (one deterministic episode every 10 "
