@@ -110,6 +110,7 @@ def test_meta_json(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
     assert (meta["batches"], meta["episodes"]) == (2, 4)
     assert meta["command"].startswith("python -m wam.evaluate run_dir=")
     assert meta["git_commit"] and meta["machine"] and meta["wall_time_s"] > 0
+    assert meta["calls"] == [{k: v for k, v in meta.items() if k != "calls"}]
     assert f"evaluated {out.parent}" in proc.stdout
     assert [p.name for p in out.iterdir() if p.name.startswith(".")] == []
 
@@ -155,6 +156,10 @@ def test_folder_of_runs_evaluates_every_complete_run(
     full = pd.read_csv(evaluated[0] / "noise.csv")
     subset = full[(full["sigma"] == 0.3) & (full["episode"] < 2)].reset_index(drop=True)
     pd.testing.assert_frame_equal(frame, subset, check_exact=True)
+    evaluate(cli, runs[0], "protocols=[noise]", "episodes=1", "sigmas=[0.0]", "n_envs=2")
+    meta = json.loads((runs[0] / "eval" / "meta.json").read_text())
+    assert [c["command"].split("sigmas=")[1].split()[0] for c in meta["calls"]] == [
+        "[0.3]", "[0.0]"]  # every call that wrote into eval/, oldest first
 
 
 # --- bad arguments -----------------------------------------------------------------------------

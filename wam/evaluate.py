@@ -46,7 +46,7 @@ from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
 from wam.generalization import generalization_protocol, load_grid, reachable
-from wam.provenance import git_commit, machine
+from wam.provenance import eval_calls, git_commit, machine
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
 from wam.sim.water import WATER_MODES
@@ -211,13 +211,15 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
 
         atomic_write_json(out / "videos.json", video_protocol(cfg, model, shown, out,
                                                               PICTURE_SEED, {"offset": [0.0, 0.0]}))
-    atomic_write_json(out / "meta.json", {
+    call = {
         "command": " ".join(["python -m wam.evaluate", *sys.argv[1:]]),
         "protocols": protocols, "batches": ecfg.batches, "episodes": ecfg.episodes,
         "git_commit": git_commit(), "machine": machine(),
         "wall_time_s": round(time.perf_counter() - t0, 2),
-    })
+    }
+    atomic_write_json(out / "meta.json", {**call, "calls": [*eval_calls(out), call]})
     return out
+
 
 
 def _write_csv(path: Path, frame: pd.DataFrame) -> None:

@@ -1,12 +1,15 @@
-"""Where a result came from: git commit, machine, package versions (files: ``wam.files``)."""
+"""Where a result came from: git commit, machine, package versions, the evaluation calls that
+wrote a run's ``eval/`` folder (files: ``wam.files``)."""
 
 from __future__ import annotations
 
+import json
 import os
 import platform
 import subprocess
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 PACKAGES = ("wam", "numpy", "scipy", "mujoco", "gymnasium", "stable-baselines3", "sb3-contrib",
             "torch", "hydra-core", "pandas", "matplotlib")
@@ -40,3 +43,30 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[name] = "not installed"
     return out
+
+
+def eval_calls(eval_dir: Path) -> list[dict[str, Any]]:
+    """The evaluation calls recorded in ``<eval_dir>/meta.json``, oldest first.
+
+    ``meta.json``'s top-level fields describe the latest call (what readers have always used);
+    ``calls`` lists every call that wrote into the folder, so a run evaluated in several
+    calls (the grid, then the Table II conditions) keeps every command, commit and wall time.
+    A file from before ``calls`` existed is one call; none or an unreadable file, no call.
+
+    Args:
+        eval_dir: a run's ``eval/`` folder.
+
+    Returns:
+        The calls (each with ``command``, ``protocols``, ``git_commit``, ``machine``,
+        ``wall_time_s``, ...).
+    """
+    try:
+        meta = json.loads((eval_dir / "meta.json").read_text())
+    except (OSError, ValueError):
+        return []
+    if not isinstance(meta, dict):
+        return []
+    calls = meta.get("calls")
+    if isinstance(calls, list):
+        return [c for c in calls if isinstance(c, dict)]
+    return [{k: v for k, v in meta.items() if k != "calls"}]

@@ -28,6 +28,7 @@ import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
 from wam.runs.folders import run_folders
+from wam.provenance import eval_calls
 from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, lookup, normalised
 from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 from wam.transport_protocol import fill_water
@@ -53,6 +54,7 @@ RUNS_COLUMNS = [
     "eval_git_commit",
     "eval_machine",
     "eval_wall_time_s",
+    "eval_calls",
 ]
 SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
@@ -247,7 +249,10 @@ def _read_run(
                 row["eval_command"] = meta.get("command")
                 row["eval_git_commit"] = meta.get("git_commit")
                 row["eval_machine"] = meta.get("machine")
-                row["eval_wall_time_s"] = _float(meta.get("wall_time_s"))
+                calls = eval_calls(eval_dir)
+                row["eval_calls"] = calls
+                row["eval_wall_time_s"] = float(sum(_float(c.get("wall_time_s"))
+                                                    for c in calls))
             except (OSError, ValueError) as exc:
                 warnings.append(f"{row['path']}: unreadable eval/meta.json ({exc})")
     return row, frames

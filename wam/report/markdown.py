@@ -104,10 +104,17 @@ def runs_table(collection: Collection) -> list[str]:
 
 
 def eval_commands(collection: Collection) -> list[str]:
-    """One bullet per evaluated run: its evaluation command, commit, machine and wall time."""
+    """One bullet per evaluated run: every evaluation command that wrote into its ``eval/``
+    (``wam.provenance.eval_calls``, oldest first; ``;``-separated), each with its commit,
+    machine and wall time."""
     runs = collection.runs[collection.runs["eval_command"].notna()]
-    return [
-        f"- `{r.path}`: `{r.eval_command}` (commit {fmt.text(r.eval_git_commit)}, machine "
-        f"{fmt.text(r.eval_machine)}, {fmt.num(r.eval_wall_time_s, 1)} s)"
-        for r in runs.itertuples()
-    ]
+    lines = []
+    for r in runs.itertuples():
+        calls = r.eval_calls if isinstance(r.eval_calls, list) and r.eval_calls else [
+            {"command": r.eval_command, "git_commit": r.eval_git_commit,
+             "machine": r.eval_machine, "wall_time_s": r.eval_wall_time_s}]
+        lines.append(f"- `{r.path}`: " + "; ".join(
+            f"`{c.get('command')}` (commit {fmt.text(c.get('git_commit'))}, machine "
+            f"{fmt.text(c.get('machine'))}, {fmt.num(c.get('wall_time_s'), 1)} s)"
+            for c in calls))
+    return lines

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import fmt, generalization, groups, markdown, sentences, targets, videos, water
+from . import cost, fmt, generalization, groups, markdown, sentences, targets, videos, water
 from .collect import Collection, failed_runs
 from .paper import PaperReference
 from .tables import CONDITIONS, SMOOTH_WINDOW, SUCCESS_THRESHOLD, success_table
@@ -384,11 +384,16 @@ def _calibration(ctx: Context) -> list[str]:
 @section("reproduction")
 def _reproduction(ctx: Context) -> list[str]:
     reproduction = ctx.meta.get("reproduction")
-    if not reproduction:
+    compute = cost.markdown_lines(ctx.results.get("compute") or {})
+    if not reproduction and not compute:
         return []
-    return ["## Reproduction wall time", "", f"{reproduction.get('note', '')}", "",
-            "| stage | wall time (s) |", "|---|---|",
-            *[f"| {k} | {fmt.num(v, 1)} |" for k, v in reproduction["stages"].items()], ""]
+    lines = ["## Reproduction wall time", ""]
+    if reproduction:
+        lines += [f"Measured: {reproduction.get('note', '')}", "",
+                  "| stage | wall time (s) |", "|---|---|",
+                  *[f"| {k} | {fmt.num(v, 1)} |" for k, v in reproduction["stages"].items()],
+                  ""]
+    return [*lines, *compute]
 
 
 @section("runs")

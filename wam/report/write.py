@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 
 from wam.files import atomic_write_bytes
 
-from . import generalization, videos, water
+from . import cost, generalization, videos, water
 from .collect import Collection
 from .evalfiles import load_holds, load_matrices, primary_eval_dir, transport_frames
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
@@ -137,6 +137,7 @@ def write_report(
         grid = pd.DataFrame(results["generalization"]["grid"])
         payload["fig_generalization.png"] = generalization.figure_png(grid)
     results["water"] = water.results(collection.root, meta.get("calibration"))
+    results["compute"] = cost.results(collection.root)
     online = water.online_table(collection.root)
     if not online.empty:
         payload[water.FIGURES[0]] = _png(water.online_figure(online))
