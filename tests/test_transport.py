@@ -23,8 +23,8 @@ from wam.transport_protocol import (
     CSV_COLUMNS,
     LEGACY_COLUMNS,
     TransportSettings,
-    output_stem,
     fill_water,
+    output_stem,
     write_csv,
 )
 

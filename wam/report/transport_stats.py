@@ -74,10 +74,11 @@ def _supports(transport: pd.DataFrame) -> pd.Series:
 
 
 def transport_table(transport: pd.DataFrame) -> pd.DataFrame:
-    """Γ-success vs physical hold after transport, per task, self-support and evaluated body.
+    """Γ-success vs physical hold after transport, per task, water, self-support and evaluated
+    body.
 
-    Columns: task, water (``wam.sim.water``), self_support_pct (a lift's share of the weight on the person's own legs in %;
-    0 = full weight on the arms; NaN for drag and when not recorded), label (see
+    Columns: task, water (``wam.sim.water``), self_support_pct (a lift's share of the weight on
+    the person's own legs in %; 0 = full weight on the arms; NaN for drag and when not recorded), label (see
     :func:`transport_label`), body, n (episodes), n_runs, gamma_success_pct, held_pct (both over
     all episodes), held_given_gamma_pct (share of the Γ-successful episodes that also held; NaN
     without any), corr_linking_held (``np.corrcoef`` of final Γ_U with held; NaN when either is
