@@ -79,12 +79,12 @@ def transport_table(transport: pd.DataFrame) -> pd.DataFrame:
 
     Columns: task, water (``wam.sim.water``), self_support_pct (a lift's share of the weight on
     the person's own legs in %; 0 = full weight on the arms; NaN for drag and when not
-    recorded), label (see :func:`transport_label`), body, n (episodes), n_runs, gamma_success_pct, held_pct (both over
-    all episodes), held_given_gamma_pct (share of the Γ-successful episodes that also held; NaN
-    without any), corr_linking_held (``np.corrcoef`` of final Γ_U with held; NaN when either is
-    constant). Tasks in the order drag, lift, others, each in the order anchor, buoyant
-    water; lifts by falling self-support (not recorded last); bodies standard, slim, stout,
-    others.
+    recorded), label (see :func:`transport_label`), body, n (episodes), n_runs,
+    gamma_success_pct, held_pct (both over all episodes), held_given_gamma_pct (share of the
+    Γ-successful episodes that also held; NaN without any), corr_linking_held (``np.corrcoef``
+    of final Γ_U with held; NaN when either is constant). Tasks in the order drag, lift,
+    others, each in the order anchor, buoyant water; lifts by falling self-support (not
+    recorded last); bodies standard, slim, stout, others.
     """
     if transport.empty:
         return pd.DataFrame(columns=TRANSPORT_TABLE_COLUMNS)
