@@ -112,3 +112,30 @@ def test_horizontal_online_curves_and_holds(tmp_path: Path) -> None:
     assert holds is not None and holds[0] == {"horizontal": {"linking": 1.6}}
     lines = "\n".join(water.markdown_lines({"cradle": [{}]}, [water.FIGURES[0]]))
     assert water.FIGURES[0] in lines and water.FIGURES[1] not in lines
+
+
+def _drag_rows(body: str, held: list[int], water: str | None) -> list[dict]:
+    return [{"task": "drag", "body": body, "episode": k, "final_linking": 1.9,
+             "gamma_success": 1, "robot_displacement": 1.0, "humanoid_displacement": 0.9 * h,
+             "ratio": 0.9 * h, "held": h, "self_support": float("nan"), "arm_share": float("nan"),
+             "torque_share": float("nan"), **({} if water is None else {"water": water})}
+            for k, h in enumerate(held)]
+
+
+def test_drag_in_both_waters(tmp_path: Path) -> None:
+    """Rows of a file from before the ``water`` column are the run's own water; a run dragged
+    in one water only is not in the table."""
+    both = make_run(tmp_path, "both", buoyant=None)
+    old = pd.DataFrame(_drag_rows("standard", [1, 0, 0, 0], None))
+    new = pd.DataFrame(_drag_rows("standard", [1, 1, 1, 0], "buoyant"))
+    pd.concat([old, new]).to_csv(both / "eval" / "transport.csv", index=False)
+    one = make_run(tmp_path, "one", buoyant=None)
+    pd.DataFrame(_drag_rows("slim", [1, 1], "anchor")).to_csv(one / "eval" / "transport.csv",
+                                                            index=False)
+    table = water.drag_table(tmp_path)
+    assert {(r.body, r.water): r.held for r in table.itertuples()} == {
+        ("standard", "anchor"): 25.0, ("standard", "buoyant"): 75.0}
+    res = water.results(tmp_path, None)
+    lines = "\n".join(water.markdown_lines(res))
+    assert ("| exp upright wl seed 3 | standard | 25.0 % held (100.0 % Γ-success) of 4 | "
+            "75.0 % held (100.0 % Γ-success) of 4 |") in lines

@@ -8,7 +8,9 @@ scene calibration (``calibration.json``):
 - trained policies evaluated in the other water model (``eval/water.csv``, written by
   ``python -m wam.evaluate ... protocols=[water]``) beside their own (``eval/success.csv``);
 - the horizontal policies trained with each water model (``summary.json``);
-- the cradle lift out of buoyant water (``eval/transport.csv`` rows of ``task=cradle``).
+- the cradle lift out of buoyant water (``eval/transport.csv`` rows of ``task=cradle``);
+- the drag in both water models (``eval/transport.csv`` rows of ``task=drag`` by ``water``;
+  rows of files from before the column: the run's own water).
 """
 
 from __future__ import annotations
@@ -109,6 +111,29 @@ def cradle_table(root: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def drag_table(root: Path) -> pd.DataFrame:
+    """Per run × body × water of the drag (``python -m wam.transport task=drag [water=...]``):
+    episodes, Γ-success and held (%), only for runs dragged in more than one water model."""
+    from wam.transport_protocol import fill_water
+
+    rows = []
+    for run, cfg in _runs(root):
+        csv = run / "eval" / "transport.csv"
+        if not csv.exists():
+            continue
+        frame = pd.read_csv(csv)
+        if "task" not in frame:
+            continue
+        drag = fill_water(frame[frame["task"] == "drag"], _water(cfg))
+        if drag["water"].nunique() < 2:
+            continue
+        for (body, water), g in drag.groupby(["body", "water"], sort=False):
+            rows.append({**_label(cfg), "body": body, "water": water, "n": len(g),
+                         "gamma_success": 100.0 * g["gamma_success"].mean(),
+                         "held": 100.0 * g["held"].mean()})
+    return pd.DataFrame(rows)
+
+
 SMOOTH = 10
 """Online evaluations (one episode each) averaged per point of the horizontal curves."""
 
@@ -172,6 +197,7 @@ def results(root: Path, calibration: Mapping[str, Any] | None) -> dict[str, Any]
         "policies": _records(policy_table(root)),
         "training": _records(training_table(root)),
         "cradle": _records(cradle_table(root)),
+        "drag": _records(drag_table(root)),
         "scripted": {},
         "height": dict(calibration.get("horizontal_height") or {}),
         "cradle_lift": dict(calibration.get("cradle_lift") or {}),
@@ -188,7 +214,7 @@ def results(root: Path, calibration: Mapping[str, Any] | None) -> dict[str, Any]
                         "mean": value["linking_mean"], "min": value["linking_min"]}
     has_water = bool(calibration.get("water")) or any(
         r["trained_water"] != "anchor" or r["water"] != "anchor" for r in out["policies"])
-    return out if has_water or out["cradle"] else {}
+    return out if has_water or out["cradle"] or out["drag"] else {}
 
 
 def _table(caption: str, header: list[str], rows: list[list[str]]) -> list[str]:
@@ -302,6 +328,21 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
                          f"{fmt.num(r.rise)} of {fmt.num(r.robot_rise)} | "
                          f"{fmt.num(r.arm_share, 1)} % | {fmt.num(r.saturated, 1)} % |")
         lines.append("")
+    drag = pd.DataFrame(res.get("drag") or [])
+    if not drag.empty:
+        rows = []
+        keys = ["experiment", "scenario", "obs", "seed", "body"]
+        for key, g in drag.groupby(keys, sort=False):
+            label = dict(zip(keys, key, strict=True))
+            by_water = {r.water: f"{fmt.num(r.held, 1)} % held ({fmt.num(r.gamma_success, 1)} % "
+                        f"Γ-success) of {r.n}" for r in g.itertuples()}
+            rows.append([f"{label['experiment']} {label['scenario']} {label['obs']} seed "
+                         f"{label['seed']}", str(label["body"]), by_water.get("anchor", "—"),
+                         by_water.get("buoyant", "—")])
+        lines += _table("The drag (`python -m wam.transport ... task=drag [water=buoyant]`: hold, "
+                        "release, slide the robot 1 m back) in both water models; held = the "
+                        "person followed between the arms:",
+                        ["policy", "body", "anchor", "buoyant"], rows)
     if FINDINGS.exists():
         lines += [FINDINGS.read_text().strip(), ""]
     return lines
