@@ -123,3 +123,34 @@ def test_gaps_are_whole_points_without_a_signed_zero(gap: float, text: str) -> N
     from wam.report.generalization import _points
 
     assert _points(gap) == text
+
+
+def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
+    """Each training domain gets its Table II over seeds; the paper domain's horizontal runs
+    (their own conditions) are not in it."""
+    from wam.report.generalization import markdown_lines, results, table2_by_seed
+
+    for name, scenario, domain, seed, cond, wins in (
+            ("ablation/a", "upright", "paper", 0, "standard", 4),
+            ("ablation/a", "upright", "paper", 1, "standard", 2),
+            ("horizontal/h", "horizontal", "paper", 0, "horizontal", 1),
+            ("wide/a", "upright", "wide", 0, "standard", 3)):
+        run = fake_run(tmp_path, name, "wl", domain, seed, {"c1": ([1, 0], None)})
+        cfg = yaml.safe_load((run / "config.yaml").read_text())
+        (run / "config.yaml").write_text(yaml.safe_dump({**cfg, "scenario": {"name": scenario}}))
+        pd.DataFrame({"episode": [1], "timesteps": [10], "reward_mean": [0.0],
+                      "reward_sum": [0.0], "final_linking": [1.0], "success": [0],
+                      "wall_time": [0.1]}).to_csv(run / "episodes.csv", index=False)
+        pd.DataFrame({"condition": cond, "batch": 0, "episode": range(4), "final_linking": 2.0,
+                      "success": [1] * wins + [0] * (4 - wins)}).to_csv(
+            run / "eval" / "success.csv", index=False)
+    paper = table2_by_seed(tmp_path, "paper")
+    assert sorted(zip(paper["seed"], paper["condition"], paper["success"], strict=True)) == [
+        (0, "standard", 100.0), (1, "standard", 50.0)]
+    res = results(tmp_path)
+    assert [(r["obs"], r["condition"], r["mean"], r["count"]) for r in res["table2_paper"]] == [
+        ("wl", "standard", 75.0, 2)]
+    assert [(r["mean"], r["count"]) for r in res["table2_wide"]] == [(75.0, 1)]
+    text = "\n".join(markdown_lines(res))
+    assert "Table II conditions for the `paper` policies" in text
+    assert "Table II conditions for the `wide` policies" in text

@@ -14,7 +14,7 @@ from omegaconf import OmegaConf
 from wam.config import Config
 from wam.report import collect, results_dict
 from wam.report.__main__ import main
-from wam.report.groups import curve_keys, names, preference, shown
+from wam.report.groups import curve_keys, names, one_policy, preference, shown
 from wam.runs.identity import group_name, run_dir_of
 
 
@@ -121,6 +121,30 @@ def test_table_rows_come_from_one_group(mixed: Path) -> None:
     assert res["success"]["standard"]["mean"] == 0.0
     assert res["groups"]["success"] == {"standard": order[0]}
     assert shown(shown(collection)).shown_groups == shown(collection).shown_groups
+
+
+def test_table_ii_is_one_policy_of_the_group(mixed: Path) -> None:
+    """Every seed of the preferred config has Table II rows: the table is the lowest seed's
+    (the paper's protocol: one policy's 5 × 100 episodes), never the seeds pooled."""
+    runs = sorted(mixed.glob("default/*wl*/seed=*"))
+    assert len(runs) > 2
+    for k, run in enumerate(runs):
+        (run / "eval").mkdir()
+        pd.DataFrame({"condition": "standard", "batch": 0, "episode": range(4),
+                      "final_linking": 2.0, "success": [1, 1, 1, 1] if k == 0
+                      else [0, 0, 0, 0]}).to_csv(run / "eval" / "success.csv", index=False)
+    res = results_dict(collect(mixed))
+    assert res["success"]["standard"]["mean"] == 100.0
+    assert res["success"]["standard"]["n_episodes"] == 4
+
+
+def test_one_policy_picks_the_lowest_seed_per_value() -> None:
+    frame = pd.DataFrame({"path": ["s2", "s2", "s0", "s1", "s1"], "seed": [2, 2, 0, 1, 1],
+                          "condition": ["slim", "stout", "stout", "slim", "slim"],
+                          "x": range(5)})
+    assert one_policy(frame)["x"].tolist() == [2]
+    assert one_policy(frame, by="condition")["x"].tolist() == [2, 3, 4]
+    assert one_policy(frame.iloc[0:0]).empty
 
 
 def test_curve_keys_and_names() -> None:

@@ -184,6 +184,9 @@ def figure(table: pd.DataFrame, path: Path) -> None:
         tmp.write_bytes(figure_png(table))
 
 TABLE2_CONDITIONS = ("standard", "slim", "stout", "floating")
+TABLE2_DOMAINS = ("paper", "wide")
+"""Training domains whose every seed's Table II conditions are tabulated (``wide`` last: the
+targets are its)."""
 TARGET_TABLE2 = 95.0
 TARGET_EXTRAPOLATION_MEAN = 90.0
 TARGET_EXTRAPOLATION_MIN = 75.0
@@ -203,7 +206,11 @@ def table2_by_seed(root: Path, domain: str) -> pd.DataFrame:
     condition (each over its 5 × 100 episodes), from ``eval/success.csv``."""
     from .collect import collect
 
-    success = by_config(collect(root, domain=domain).success, ["obs"])
+    success = collect(root, domain=domain).success
+    if not success.empty:  # the upright Table II (horizontal runs share the paper domain)
+        success = success[(success["scenario"] == "upright")
+                          & success["condition"].isin(TABLE2_CONDITIONS)]
+    success = by_config(success, ["obs"])
     if success.empty:
         return pd.DataFrame(columns=["obs", "seed", "condition", "success"])
     per = success.groupby(["obs", "seed", "condition"])["success"].mean().mul(100.0)
@@ -245,13 +252,14 @@ def results(root: Path) -> dict[str, Any]:
         for kind in (None, "extrapolation"):
             key = domain if kind is None else f"{domain}/{kind}"
             out["ordering"][key] = ordering(frame, domain, kind)
-    t2 = table2_by_seed(root, "wide")
-    out["table2_wide"] = _records(
-        t2.groupby(["obs", "condition"])["success"].agg(["mean", "std", "count"]).reset_index())
+    for domain in TABLE2_DOMAINS:
+        t2 = table2_by_seed(root, domain)
+        out[f"table2_{domain}"] = _records(t2.groupby(["obs", "condition"])["success"].agg(
+            ["mean", "std", "count"]).reset_index())
     nz = noise_by_seed(root, "wide")
     out["noise_wide"] = _records(
         nz.groupby(["obs", "sigma"])[["linking", "success"]].mean().reset_index())
-    out["targets"] = _targets(table, t2)
+    out["targets"] = _targets(table, t2)  # t2: the wide domain's, the last of TABLE2_DOMAINS
     return out
 
 
@@ -363,13 +371,15 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
                           f"{p['ci95'][1]:+.1f}] (n = {p['n_seeds']})"
                           for a, p in o["pairs"].items())
         lines.append(f"- trained on `{key}`: {means}" + (f"; {pairs}" if pairs else ""))
-    if res.get("table2_wide"):
-        lines += ["", "Table II conditions for the `wide` policies (success %, mean ± s.d. over "
-                  "seeds, each seed 5 × 100 episodes):", "",
+    for domain in TABLE2_DOMAINS:
+        if not res.get(f"table2_{domain}"):
+            continue
+        lines += ["", f"Table II conditions for the `{domain}` policies (success %, mean ± s.d. "
+                  "over seeds, each seed 5 × 100 episodes):", "",
                   "| obs | condition | mean | s.d. | seeds |", "|---|---|---|---|---|"]
         lines += [f"| {OBS_LABELS.get(r['obs'], r['obs'])} | {r['condition']} | "
                   f"{r['mean']:.1f} | {_sd(r['std'])} | {r['count']} |"
-                  for r in res["table2_wide"]]
+                  for r in res[f"table2_{domain}"]]
     if res.get("noise_wide"):
         lines += ["", "Perception noise (Fig. 8 protocol) for the `wide` policies: final Γ_U and "
                   "success (%) per σ, mean over seeds:", "",

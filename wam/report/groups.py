@@ -11,6 +11,10 @@ only thing a curve or a table row averages over. The rules (``shown``):
 * Table II, Fig. 8 and the transport table: each condition (Table II), the noise curves and each
   transport task come from one group: the preferred one that has them (W+L, upright, standard,
   σ = 0, then most runs, then name: ``preference``); the others are named as not shown.
+* Table II and Fig. 8 are one policy's, as in the paper (5 × 100 episodes of one policy; the
+  noise curves of one policy): the group's lowest seed that has the condition, i.e. the
+  shipped seed 0 (``one_policy``). The Table II conditions of every seed are the
+  generalisation section's (``generalization.table2_by_seed``).
 """
 
 from __future__ import annotations
@@ -47,6 +51,29 @@ def preference(runs: pd.DataFrame) -> list[str]:
 def _first_group(frame: pd.DataFrame, order: Sequence[str]) -> str | None:
     present = set(frame["group"])
     return next((g for g in order if g in present), None)
+
+
+def one_policy(frame: pd.DataFrame, by: str | None = None) -> pd.DataFrame:
+    """The rows of one run: the lowest seed (then the first path) — per value of ``by`` when
+    given (each Table II condition from the lowest seed that has it).
+
+    Args:
+        frame: run-annotated rows (``path`` and ``seed`` columns) of one group.
+        by: a column whose values each get their own run (``None``: one run for all).
+
+    Returns:
+        The rows of the chosen run(s), in their order.
+    """
+    if frame.empty:
+        return frame
+    parts = [frame] if by is None else [g for _, g in frame.groupby(by, sort=False)]
+    keep: set[tuple[Any, str]] = set()
+    for part in parts:
+        runs = part.drop_duplicates("path").sort_values(["seed", "path"], kind="stable")
+        key = None if by is None else part[by].iloc[0]
+        keep.add((key, str(runs["path"].iloc[0])))
+    keys = [None] * len(frame) if by is None else list(frame[by])
+    return frame[[(k, str(p)) in keep for k, p in zip(keys, frame["path"], strict=True)]]
 
 
 def curve_keys(runs: pd.DataFrame) -> dict[str, str]:
@@ -92,9 +119,9 @@ def shown(collection: Collection, scenario: str = "upright", body: str = "standa
                 by_condition[str(condition)] = group
         keep = [by_condition.get(c) == g for c, g in zip(success["condition"], success["group"],
                                                          strict=True)]
-        success = success[keep]
+        success = one_policy(success[keep], by="condition")
     noise_group = _first_group(collection.noise, order) if not collection.noise.empty else None
-    noise = collection.noise[collection.noise["group"] == noise_group]
+    noise = one_policy(collection.noise[collection.noise["group"] == noise_group])
     transport = collection.transport
     by_task: dict[str, str] = {}
     if not transport.empty:
