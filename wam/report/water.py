@@ -334,11 +334,11 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
         keys = ["experiment", "scenario", "obs", "seed", "body"]
         for key, g in drag.groupby(keys, sort=False):
             label = dict(zip(keys, key, strict=True))
-            by_water = {r.water: f"{fmt.num(r.held, 1)} % held ({fmt.num(r.gamma_success, 1)} % "
+            held_in = {str(r.water): f"{fmt.num(r.held, 1)} % held ({fmt.num(r.gamma_success, 1)} % "
                         f"Γ-success) of {r.n}" for r in g.itertuples()}
             rows.append([f"{label['experiment']} {label['scenario']} {label['obs']} seed "
-                         f"{label['seed']}", str(label["body"]), by_water.get("anchor", "—"),
-                         by_water.get("buoyant", "—")])
+                         f"{label['seed']}", str(label["body"]), held_in.get("anchor", "—"),
+                         held_in.get("buoyant", "—")])
         lines += _table("The drag (`python -m wam.transport ... task=drag [water=buoyant]`: hold, "
                         "release, slide the robot 1 m back) in both water models; held = the "
                         "person followed between the arms:",
