@@ -330,19 +330,20 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
         lines.append("")
     drag = pd.DataFrame(res.get("drag") or [])
     if not drag.empty:
-        rows = []
+        drag_rows: list[list[str]] = []
         keys = ["experiment", "scenario", "obs", "seed", "body"]
         for key, g in drag.groupby(keys, sort=False):
             label = dict(zip(keys, key, strict=True))
-            held_in = {str(r.water): f"{fmt.num(r.held, 1)} % held ({fmt.num(r.gamma_success, 1)} % "
-                        f"Γ-success) of {r.n}" for r in g.itertuples()}
-            rows.append([f"{label['experiment']} {label['scenario']} {label['obs']} seed "
+            held_in = {str(r.water): f"{fmt.num(r.held, 1)} % held "
+                       f"({fmt.num(r.gamma_success, 1)} % Γ-success) of {r.n}"
+                       for r in g.itertuples()}
+            drag_rows.append([f"{label['experiment']} {label['scenario']} {label['obs']} seed "
                          f"{label['seed']}", str(label["body"]), held_in.get("anchor", "—"),
                          held_in.get("buoyant", "—")])
         lines += _table("The drag (`python -m wam.transport ... task=drag [water=buoyant]`: hold, "
                         "release, slide the robot 1 m back) in both water models; held = the "
                         "person followed between the arms:",
-                        ["policy", "body", "anchor", "buoyant"], rows)
+                        ["policy", "body", "anchor", "buoyant"], drag_rows)
     if FINDINGS.exists():
         lines += [FINDINGS.read_text().strip(), ""]
     return lines
