@@ -331,9 +331,9 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
     drag = pd.DataFrame(res.get("drag") or [])
     if not drag.empty:
         drag_rows: list[list[str]] = []
-        keys = ["experiment", "scenario", "obs", "seed", "body"]
-        for key, g in drag.groupby(keys, sort=False):
-            label = dict(zip(keys, key, strict=True))
+        drag_keys = ["experiment", "scenario", "obs", "seed", "body"]
+        for key, g in drag.groupby(drag_keys, sort=False):
+            label = dict(zip(drag_keys, key, strict=True))
             held_in = {str(r.water): f"{fmt.num(r.held, 1)} % held "
                        f"({fmt.num(r.gamma_success, 1)} % Γ-success) of {r.n}"
                        for r in g.itertuples()}
