@@ -389,7 +389,8 @@ def _reproduction(ctx: Context) -> list[str]:
         return []
     lines = ["## Reproduction wall time", ""]
     if reproduction:
-        lines += [f"Measured: {reproduction.get('note', '')}", "",
+        lines += ["Measured, the chain as it was at its commit: "
+                  f"{reproduction.get('note', '')}", "",
                   "| stage | wall time (s) |", "|---|---|",
                   *[f"| {k} | {fmt.num(v, 1)} |" for k, v in reproduction["stages"].items()],
                   ""]
