@@ -89,16 +89,23 @@ def training_table(root: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _transports(root: Path) -> Iterator[tuple[dict[str, Any], pd.DataFrame]]:
+    """The saved config and ``eval/transport.csv`` rows of every run below ``root`` that has
+    one (with its ``task`` column)."""
+    for run, cfg in _runs(root):
+        csv = run / "eval" / "transport.csv"
+        if csv.exists():
+            frame = pd.read_csv(csv)
+            if "task" in frame:
+                yield cfg, frame
+
+
 def cradle_table(root: Path) -> pd.DataFrame:
     """Per run × body of the cradle lift: holds, lifts held, rise, the arms' share of the
     weight and of their effort limits at the end of the lift."""
     rows = []
-    for run, cfg in _runs(root):
-        csv = run / "eval" / "transport.csv"
-        if not csv.exists():
-            continue
-        frame = pd.read_csv(csv)
-        if "task" not in frame or "arm_share" not in frame:
+    for cfg, frame in _transports(root):
+        if "arm_share" not in frame:
             continue
         for body, g in frame[frame["task"] == "cradle"].groupby("body", sort=False):
             rows.append({**_label(cfg), "body": body, "n": len(g),
@@ -117,13 +124,7 @@ def drag_table(root: Path) -> pd.DataFrame:
     from wam.transport_protocol import fill_water
 
     rows = []
-    for run, cfg in _runs(root):
-        csv = run / "eval" / "transport.csv"
-        if not csv.exists():
-            continue
-        frame = pd.read_csv(csv)
-        if "task" not in frame:
-            continue
+    for cfg, frame in _transports(root):
         drag = fill_water(frame[frame["task"] == "drag"], _water(cfg))
         if drag["water"].nunique() < 2:
             continue
