@@ -154,3 +154,15 @@ def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
     text = "\n".join(markdown_lines(res))
     assert "Table II conditions for the `paper` policies" in text
     assert "Table II conditions for the `wide` policies" in text
+
+
+def test_noise_cost_sentence() -> None:
+    from wam.report.generalization import noise_cost_sentence
+
+    rows = [{"obs": o, "sigma": s, "linking": 1.7, "success": v}
+            for o, pairs in (("pos", ((0.0, 96.6), (0.3, 94.2))),
+                             ("wl", ((0.0, 98.4), (0.1, 96.0), (0.3, 80.6))))
+            for s, v in pairs]
+    assert noise_cost_sentence(rows) == (
+        "σ = 0.3 m costs the `wide` policies, in success (mean over seeds): "
+        "W+L 17.8 points (98.4 → 80.6 %), P 2.4 points (96.6 → 94.2 %).")

@@ -22,11 +22,10 @@ import yaml
 from wam.files import atomic_path
 
 from .collect import config_groups
-from .tables import SUCCESS_THRESHOLD
+from .tables import OBS_LABELS, SUCCESS_THRESHOLD
 
 FRAME_COLUMNS = ["experiment", "group", "obs", "domain", "seed", "condition", "kind", "feed",
                  "episode", "final_linking", "success"]
-OBS_LABELS = {"wl": "W+L", "w": "W", "pos": "P"}
 BOOTSTRAP_SEED = 0
 BOOTSTRAP_SAMPLES = 2000
 
@@ -231,6 +230,30 @@ def noise_by_seed(root: Path, domain: str) -> pd.DataFrame:
     return out.reset_index()
 
 
+def noise_cost_sentence(rows: list[dict[str, Any]]) -> str:
+    """What the largest σ costs each representation: success at σ = 0 and at the largest σ,
+    mean over seeds (rows of ``results["noise_wide"]``).
+
+    Args:
+        rows: ``{"obs", "sigma", "linking", "success"}`` records.
+
+    Returns:
+        One sentence, e.g. ``σ = 0.3 m costs the `wide` policies, in success (mean over
+        seeds): W+L 17.8 points (98.4 → 80.6 %), ...``.
+    """
+    frame = pd.DataFrame(rows)
+    top = float(frame["sigma"].max())
+    parts = []
+    order = {o: k for k, o in enumerate(OBS_LABELS)}
+    for obs, g in sorted(frame.groupby("obs", sort=False), key=lambda og: order.get(og[0], 99)):
+        by = g.set_index("sigma")["success"]
+        if 0.0 in by.index and top in by.index:
+            parts.append(f"{OBS_LABELS.get(str(obs), str(obs))} "
+                         f"{by[0.0] - by[top]:.1f} points ({by[0.0]:.1f} → {by[top]:.1f} %)")
+    return (f"σ = {top:g} m costs the `wide` policies, in success (mean over seeds): "
+            + ", ".join(parts) + ".")
+
+
 def _records(frame: pd.DataFrame) -> list[dict[str, Any]]:
     return [{k: (None if isinstance(v, float) and np.isnan(v) else
                  (float(v) if isinstance(v, np.floating | float) else
@@ -386,6 +409,7 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
                   "| obs | σ (m) | final Γ_U | success |", "|---|---|---|---|"]
         lines += [f"| {OBS_LABELS.get(r['obs'], r['obs'])} | {r['sigma']:g} | "
                   f"{r['linking']:.2f} | {r['success']:.0f} |" for r in res["noise_wide"]]
+        lines += ["", noise_cost_sentence(res["noise_wide"])]
     if res.get("targets"):
         lines += ["", "Targets for `wide` W+L (issue #13):", "",
                   "| target | value | required | seeds | |", "|---|---|---|---|---|"]
