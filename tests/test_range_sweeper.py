@@ -209,3 +209,18 @@ def test_end_to_end_joblib_launcher(app: Path) -> None:
     assert len(calls) == 15
     assert Counter(calls) == _expected_pairs([0, 1, 2, 3, 4])
     assert all(type(seed) is int for _, seed in calls)
+
+
+def test_sweep_jobs_are_the_jobs_the_sweep_launches_in_order(app: Path) -> None:
+    """``sweep_jobs`` (what ``wam.reproduce`` starts one process per job from) must expand a
+    sweep exactly as Hydra does: params first, an argument replacing the param of its key."""
+    params = {"seed": "0-1", "obs": "wl,w"}
+    (app.parent / "conf" / "config.yaml").write_text(
+        CONFIG + "hydra:\n  sweeper:\n    params:\n      seed: 0-1\n      obs: wl,w\n")
+    proc, calls = run_app(app, "-m", "seed=3-4")
+    assert proc.returncode == 0, proc.stderr
+    jobs = rs.sweep_jobs(params, ["seed=3-4"])
+    assert jobs == [["seed=3", "obs=wl"], ["seed=3", "obs=w"], ["seed=4", "obs=wl"],
+                    ["seed=4", "obs=w"]]
+    assert [(job[1].split("=")[1], int(job[0].split("=")[1])) for job in jobs] == calls
+    assert rs.sweep_jobs({"obs": "wl"}, ["runs_root=/tmp/x"]) == [["obs=wl", "runs_root=/tmp/x"]]

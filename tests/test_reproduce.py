@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import shutil
+import subprocess
+import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+import yaml
 
 from wam import reproduce
 from wam.runs.folders import find_run
+from wam.runs.identity import run_name
+from wam.stages import Stage
 
 PUBLISHED = Path(__file__).resolve().parents[1] / "reports" / "runs"
 
@@ -21,11 +27,24 @@ def _runs(runs: Path) -> Path:
     return runs
 
 
+def _serial(calls: list[list[str]]) -> Callable[..., None]:
+    """A ``run_stages`` that runs nothing: records each stage's arguments in the order one slot
+    would start them, adding the stages their ``then`` returns."""
+    def fake(stages: list[Stage], jobs: int, timings: dict, cwd: Path, logs: Path | None) -> None:
+        pending = list(stages)
+        while pending:
+            stage = pending.pop(0)
+            calls.append(stage.args)
+            pending += stage.then() if stage.then else []
+    return fake
+
+
 def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path) -> list[list[str]]:
     """The argument lists the chain would run, in order (nothing is run or published)."""
     _runs(tmp_path / "runs")
     calls: list[list[str]] = []
     monkeypatch.setattr(reproduce, "_run", lambda stage, args, timings: calls.append(args))
+    monkeypatch.setattr(reproduce, "run_stages", _serial(calls))
     monkeypatch.setattr(reproduce, "publish", lambda runs, dest: None)
     monkeypatch.setattr(reproduce, "atomic_write_json", lambda path, data: None)
     reproduce.chain(preset, tmp_path / "runs", tmp_path / "out")
@@ -129,13 +148,38 @@ def test_evaluation_args_per_run(tmp_path: Path) -> None:
         f"generalization.control_episodes={reproduce.CONTROL_EPISODES}"]
     assert args(run["ablation", "w", 3], False) == [
         "protocols=[success,floating,generalization]", "generalization.control_episodes=0"]
-    order = reproduce.evaluated_runs(runs)
-    assert order[:3] == reproduce.shipped_runs(runs)
-    n_grid = sum(1 for r in PUBLISHED.rglob("summary.json")
-                 if r.parts[-4] in reproduce.GRID_EXPERIMENTS)
-    assert n_grid == 15 + 15
-    assert len(order) == 3 + n_grid - 2 and run["ablation", "w", 3] in order[3:]
-    assert not any("horizontal" in p.parts for p in order[3:])
+
+
+@pytest.mark.parametrize("experiment", ["ablation", "wide", "horizontal"])
+def test_experiment_stages_evaluate_the_shipped_run_first_then_every_grid_run(
+        tmp_path: Path, experiment: str) -> None:
+    runs = _runs(tmp_path / "runs")
+    stages = reproduce.experiment_stages("full", runs, experiment)
+    evaluations = [s for s in stages if s.name in ("evaluate", "evaluate grid")]
+    shipped = [r for r in reproduce.shipped_runs(runs) if r.parts[-3] == experiment]
+    assert len(shipped) == 1 and evaluations[0].folder == str(shipped[0])
+    assert sorted(s.folder for s in evaluations) == sorted(
+        str(r) for r in reproduce.experiment_runs(runs, (experiment,)))
+    assert len(evaluations) == (1 if experiment == "horizontal" else 15)
+    assert all(s.folder == str(shipped[0]) for s in stages if s.name != "evaluate grid")
+    names = [s.name for s in stages]
+    assert names.count("evaluate water") == 1
+    assert names.count("transport cradle") == (experiment == "horizontal")
+    assert sum(n.startswith("transport drag") for n in names) == 2 * (experiment == "ablation")
+
+
+@pytest.mark.parametrize(("preset", "n"), [("full", 15), ("smoke", 3)])
+def test_train_stages_are_the_sweeps_jobs(preset: str, n: int) -> None:
+    extra = ["runs_root=/x", *(reproduce.SMOKE_TRAIN if preset == "smoke" else [])]
+    stages = reproduce.train_stages("ablation", extra)
+    assert len(stages) == n and {s.name for s in stages} == {"train ablation"}
+    assert stages[0].args[:5] == ["-m", "wam.run", "--config-dir", "sweeps", "--config-name"]
+    jobs = [s.args[6:] for s in stages]
+    assert jobs[0][:2] == ["obs=wl", "seed=0"] and "runs_root=/x" in jobs[0]
+    assert len({tuple(j) for j in jobs}) == n
+    assert "-m" not in stages[0].args[2:]
+    horizontal = reproduce.train_stages("horizontal", [])
+    assert [s.args[6:] for s in horizontal] == [["seed=0", "train.episodes=3000"]]
 
 
 def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatch,
@@ -145,8 +189,23 @@ def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatc
     written: dict[str, dict] = {}
     monkeypatch.setattr(reproduce, "git_commit", lambda: next(commits))
     monkeypatch.setattr(reproduce, "_run", lambda stage, args, timings: None)
+    monkeypatch.setattr(reproduce, "run_stages", _serial([]))
     monkeypatch.setattr(reproduce, "publish", lambda runs, dest: None)
     monkeypatch.setattr(reproduce, "atomic_write_json",
                         lambda path, data: written.setdefault(path.name, data))
     reproduce.chain("full", tmp_path / "runs", tmp_path / "out")
     assert "at abc1234 on" in written["reproduction.json"]["note"]
+    assert written["reproduction.json"]["jobs"] == 1 and written["reproduction.json"]["wall_s"] > 0
+
+
+@pytest.mark.parametrize(("experiment", "job"), [("ablation", 0), ("horizontal", 0), ("wide", 14)])
+def test_a_train_stage_makes_the_run_the_sweep_made(experiment: str, job: int) -> None:
+    """One process per sweep job must give the config (so the folder) of the published run
+    that the ``-m`` sweep trained: its name, hash included."""
+    stage = reproduce.train_stages(experiment, ["runs_root=/x", "train.progress=false"])[job]
+    out = subprocess.run([sys.executable, *stage.args, "--cfg", "job"], cwd=reproduce.ROOT,
+                         capture_output=True, text=True, check=True).stdout
+    config = yaml.safe_load(out)
+    name = run_name(config)
+    folder = PUBLISHED / experiment / name / f"seed={config['seed']}"
+    assert (folder / "summary.json").is_file(), f"{name} is not a published {experiment} run"

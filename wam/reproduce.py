@@ -19,10 +19,18 @@ Presets:
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
 ``--check`` regenerates the tables from the committed policies in ``reports/runs`` and fails
 when they differ from the committed ``reports/results.json`` beyond the stated tolerance.
+
+Every training run, evaluation and transport is its own process; ``--jobs N`` (default 2)
+runs N at a time (``wam.stages``: an experiment's evaluations start once its runs are trained,
+the stages of one run folder one after another). Each process is deterministic, so the jobs
+change wall times only; each training process is one job of its sweep (``sweep_jobs``), the
+same run as the ``-m`` sweep gives.
 """
 
 from __future__ import annotations
 
+import argparse
+import functools
 import json
 import shutil
 import subprocess
@@ -31,10 +39,14 @@ import tempfile
 import time
 from pathlib import Path
 
+import yaml
+
+from hydra_plugins.wam_range_sweeper.range_sweeper import sweep_jobs
 from wam.commands import ArgumentParser
 from wam.files import atomic_write_json
 from wam.provenance import git_commit, machine
 from wam.runs.folders import find_run, matching_runs, read_config
+from wam.stages import Stage, join, run_stages
 
 ROOT = Path(__file__).resolve().parent.parent
 REPORTS = ROOT / "reports"
@@ -55,6 +67,9 @@ GRID_EXPERIMENTS = ("ablation", "wide")
 """Upright experiments whose every run is evaluated on the generalisation grid."""
 CONTROL_EPISODES = 50
 """Episodes of the open-loop and shuffled controls, for each representation's seed 0."""
+DEFAULT_JOBS = 2
+"""Stage processes at a time: the 2-core machine's cores (one process keeps ~1.4 busy; two
+trainings at once take 0.79 of their serial time, three 0.77; ``wam.stages``)."""
 RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
 SUCCESS_TOLERANCE_PCT = 0.5
 LINKING_TOLERANCE = 1e-3
@@ -83,11 +98,11 @@ def _run(stage: str, args: list[str], timings: dict[str, float]) -> None:
         raise SystemExit(f"[reproduce] stage {stage!r} failed with exit code {result.returncode}")
 
 
-def shipped_runs(runs: Path) -> list[Path]:
-    """The run folders of ``EVAL_RUNS`` below ``runs`` (``SystemExit`` with one line if one is
-    missing or ambiguous)."""
+def shipped_runs(runs: Path, wheres: tuple[dict[str, object], ...] = EVAL_RUNS) -> list[Path]:
+    """The run folders of ``wheres`` (default ``EVAL_RUNS``) below ``runs`` (``SystemExit``
+    with one line if one is missing or ambiguous)."""
     try:
-        return [find_run(runs, where) for where in EVAL_RUNS]
+        return [find_run(runs, where) for where in wheres]
     except LookupError as err:
         raise SystemExit(f"[reproduce] error: a shipped run: {err}") from None
 
@@ -119,37 +134,20 @@ def publish(runs: Path, dest: Path) -> None:
     tmp.rename(dest)
 
 
-def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
-    """Train, evaluate, (publish,) report; return the wall time of each stage."""
+def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]:
+    """Train, evaluate, (publish,) report, ``jobs`` processes at a time (``wam.stages``);
+    return the summed wall time of each stage."""
     commit = git_commit()  # before the chain writes into reports/ (the tree is dirty after)
     timings: dict[str, float] = {}
+    t0 = time.perf_counter()
     extra = [f"runs_root={runs}", "train.progress=false"]
     extra += SMOKE_TRAIN if preset == "smoke" else []
-    _run("train ablation", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
-                            "ablation", "-m", *extra], timings)
-    _run("train horizontal", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
-                              "horizontal", "-m", *extra], timings)
-    _run("train wide", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", "wide",
-                        "-m", *extra], timings)
-    for name in WATER_EXPERIMENTS:
-        _run(f"train {name}", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name", name,
-                               "-m", *extra], timings)
-    eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
-    shipped = shipped_runs(runs)
-    for run in evaluated_runs(runs):
-        stage = "evaluate" if run in shipped else "evaluate grid"
-        _run(stage, ["-m", "wam.evaluate", f"run_dir='{run}'",
-                     *evaluation_args(run, run in shipped), *eval_extra], timings)
-    for run in shipped:  # the Table II conditions in the other water model (not in --check)
-        _run("evaluate water", ["-m", "wam.evaluate", f"run_dir='{run}'", "protocols=[water]",
-                                *eval_extra], timings)
-    for stage, args in transport_stages(preset, shipped[0]):
-        _run(stage, args, timings)
-    # shipped[1]: the horizontal policy (EVAL_RUNS[1]), lifted out of buoyant water
-    _run("transport cradle", ["-m", "wam.transport", f"run_dir='{shipped[1]}'", "task=cradle",
-                              "water=buoyant", *(SMOKE_TRANSPORT if preset == "smoke" else [])],
-         timings)
-    _run("calibrate", ["-m", "wam.calibrate", "--out", str(out)], timings)
+    stages = [Stage("calibrate", ["-m", "wam.calibrate", "--out", str(out)])]
+    for name in EXPERIMENTS:
+        trains = train_stages(name, extra)
+        stages += join(trains, functools.partial(experiment_stages, preset, runs, name))
+    run_stages(stages, jobs, timings, ROOT,
+               runs / ".reproduce" / time.strftime("%Y%m%d-%H%M%S") if jobs > 1 else None)
     report_runs = runs
     if preset == "full":
         from wam.agents.storage import write_manifest  # torch: only where needed
@@ -158,18 +156,50 @@ def chain(preset: str, runs: Path, out: Path) -> dict[str, float]:
         write_manifest(MANIFEST, PUBLISHED, ROOT)
         report_runs = PUBLISHED
         atomic_write_json(out / "reproduction.json", {
-            "stages": timings, "note": f"`python -m wam.reproduce` at {commit} on "
-            f"{machine()}; stage wall times before the report stage."})
+            "stages": timings, "wall_s": time.perf_counter() - t0, "jobs": jobs,
+            "note": f"`python -m wam.reproduce --jobs {jobs}` at {commit} on {machine()}; "
+            "stage wall times (summed over a stage's processes, which ran up to "
+            f"{jobs} at a time) and the chain's wall time, before the report stage."})
     _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)
     return timings
 
 
-def evaluated_runs(runs: Path) -> list[Path]:
-    """The chain's runs to evaluate: the shipped ones, then every complete run of
-    ``GRID_EXPERIMENTS`` (by their configs' experiment)."""
-    shipped = shipped_runs(runs)
-    grid = experiment_runs(runs, GRID_EXPERIMENTS)
-    return [*shipped, *(run for run in grid if run not in shipped)]
+def train_stages(name: str, extra: list[str]) -> list[Stage]:
+    """One ``wam.run`` process per job of ``sweeps/<name>.yaml`` (the sweep's own expansion,
+    ``sweep_jobs``: the same runs as ``python -m wam.run --config-dir sweeps --config-name
+    <name> -m <extra>``)."""
+    sweep = yaml.safe_load((ROOT / "sweeps" / f"{name}.yaml").read_text()) or {}
+    params = ((sweep.get("hydra") or {}).get("sweeper") or {}).get("params") or {}
+    return [Stage(f"train {name}", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
+                                    name, *job])
+            for job in sweep_jobs({str(k): str(v) for k, v in params.items()}, extra)]
+
+
+def experiment_stages(preset: str, runs: Path, experiment: str) -> list[Stage]:
+    """What the chain does with an experiment's runs once all are trained: evaluate its shipped
+    run (``EVAL_RUNS``) with every protocol and in the other water, every run of a
+    ``GRID_EXPERIMENTS`` experiment on the grid, the transports of the shipped upright policy
+    and the cradle of the horizontal one. Stages of one run folder run one at a time."""
+    eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
+    wheres = tuple(where for where in EVAL_RUNS if where["experiment"] == experiment)
+    shipped = shipped_runs(runs, wheres)
+    grid = experiment_runs(runs, (experiment,)) if experiment in GRID_EXPERIMENTS else []
+    stages = [Stage("evaluate" if run in shipped else "evaluate grid",
+                    ["-m", "wam.evaluate", f"run_dir='{run}'",
+                     *evaluation_args(run, run in shipped), *eval_extra], str(run))
+              for run in [*shipped, *(run for run in grid if run not in shipped)]]
+    for where, run in zip(wheres, shipped, strict=True):
+        # the Table II conditions in the other water model (not in --check)
+        stages.append(Stage("evaluate water", ["-m", "wam.evaluate", f"run_dir='{run}'",
+                                               "protocols=[water]", *eval_extra], str(run)))
+        if where is EVAL_RUNS[0]:
+            stages += [Stage(stage, args, str(run))
+                       for stage, args in transport_stages(preset, run)]
+        if where is EVAL_RUNS[1]:  # the horizontal policy, lifted out of buoyant water
+            stages.append(Stage("transport cradle", [
+                "-m", "wam.transport", f"run_dir='{run}'", "task=cradle", "water=buoyant",
+                *(SMOKE_TRANSPORT if preset == "smoke" else [])], str(run)))
+    return stages
 
 
 def evaluation_args(run_dir: Path, shipped: bool) -> list[str]:
@@ -268,6 +298,13 @@ def compare(committed: dict, fresh: dict, tolerance_pct: float) -> list[str]:
     return problems
 
 
+def _jobs(text: str) -> int:
+    """``--jobs``: an integer >= 1 (argparse reports the ValueError as one line)."""
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: an integer >= 1")
+    return int(text)
+
+
 def legacy_preset(argv: list[str]) -> list[str]:
     """``argv`` with Hydra's spelling ``preset=NAME`` as argparse's ``--preset=NAME``.
 
@@ -296,6 +333,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--preset", choices=("full", "smoke"), default="full")
     parser.add_argument("--runs", type=Path, default=None, help="runs root (default: runs/)")
     parser.add_argument("--check", action="store_true", help="reproduce the committed tables")
+    parser.add_argument("--jobs", type=_jobs, default=DEFAULT_JOBS,
+                        help=f"processes at a time (default {DEFAULT_JOBS}; 1: one after "
+                        "another, output on the console)")
     args = parser.parse_args(legacy_preset(sys.argv[1:] if argv is None else argv))
     if args.check:
         return check()
@@ -305,7 +345,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         runs, out = args.runs or ROOT / "runs", REPORTS
     t0 = time.perf_counter()
-    timings = chain(args.preset, runs, out)
+    timings = chain(args.preset, runs, out, args.jobs)
     width = max(map(len, [*timings, "total"]))
     for stage, seconds in timings.items():
         print(f"[reproduce] {stage:{width}s} {seconds:8.1f} s")

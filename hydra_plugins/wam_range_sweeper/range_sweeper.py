@@ -20,6 +20,7 @@ from typing import Any
 
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.config_store import ConfigStore
+from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import CompactHydraException
 
 _RANGE_RE = re.compile(r"^(\d+)-(\d+)$")
@@ -103,6 +104,30 @@ def expand_ranges(overrides: list[str]) -> list[str]:
     RangeOverrideError (a ValueError) for a descending range such as ``4-0``.
     """
     return [_expand_one(override) for override in overrides]
+
+
+def sweep_jobs(params: dict[str, Any], arguments: list[str]) -> list[list[str]]:
+    """The overrides of every job the sweeper launches, in launch order.
+
+    Exactly the sweeper's own expansion (``RangeSweeper.sweep``): ``hydra.sweeper.params``
+    first, then the command-line ``arguments`` (an argument replaces a parameter of the same
+    key, in the parameter's place), ranges expanded, the cartesian product in order. So a
+    caller (``wam.reproduce``) can start each job as its own process and get the same runs as
+    one ``-m`` sweep.
+
+    Args:
+        params: ``hydra.sweeper.params`` of a sweep (key to value string).
+        arguments: command-line overrides.
+
+    Returns:
+        One list of ``key=value`` overrides per job.
+
+    Raises:
+        RangeOverrideError: a descending range.
+    """
+    overrides = expand_ranges([f"{k}={v}" for k, v in params.items()] + list(arguments))
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    return [list(job) for job in BasicSweeper.split_arguments(parsed, None)[0]]
 
 
 @dataclass

@@ -800,6 +800,12 @@ def test_calibration_section_shows_both_scenarios() -> None:
     assert "Upright, Γ_U:" in text and "Horizontal, Γ_H:" in text
     upright_only = "\n".join(_stage_sections({"calibration": {"results": res}}))
     assert "Horizontal, Γ_H:" not in upright_only
+    timed = "\n".join(_stage_sections({"reproduction": {
+        "stages": {"train wide": 600.0}, "wall_s": 5400.0, "jobs": 2, "note": "n"}}))
+    assert "| train wide | 600.0 |" in timed
+    assert "Chain wall time 90.0 min with 2 processes at a time" in timed
+    old = "\n".join(_stage_sections({"reproduction": {"stages": {"x": 1.0}, "note": "n"}}))
+    assert "| x | 1.0 |" in old and "Chain wall time" not in old
 
 
 def test_episode_videos_are_copied_and_embedded(tmp_path: Path, paper) -> None:

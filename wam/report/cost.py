@@ -95,6 +95,7 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
     verdict = "within" if total <= res["target_min"] else "over"
     lines += ["", f"Total {fmt.num(total, 1)} min serial, {verdict} the "
               f"{fmt.num(res['target_min'], 0)}-minute target for the whole `nox -s reproduce`. "
-              "The chain runs its stages one after another; each training process already "
-              "steps its 8 environments in subprocesses on both cores.", ""]
+              "Each training process steps its 8 environments in subprocesses on both cores "
+              "but keeps them only ~1.4 of 2 busy; the chain runs its processes two at a time "
+              "(`--jobs`, `wam/stages.py`), which takes ≈ 0.79 of the serial time.", ""]
     return lines

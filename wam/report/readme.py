@@ -394,6 +394,10 @@ def _reproduction(ctx: Context) -> list[str]:
                   "| stage | wall time (s) |", "|---|---|",
                   *[f"| {k} | {fmt.num(v, 1)} |" for k, v in reproduction["stages"].items()],
                   ""]
+        if "wall_s" in reproduction:
+            lines += [f"Chain wall time {fmt.num(reproduction['wall_s'] / 60, 1)} min with "
+                      f"{reproduction.get('jobs', 1)} processes at a time (a stage's time above "
+                      "is summed over its processes).", ""]
     return [*lines, *compute]
 
 
