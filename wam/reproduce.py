@@ -23,7 +23,7 @@ when they differ from the committed ``reports/results.json`` beyond the stated t
 Every training run, evaluation and transport is its own process; ``--jobs N`` (default 2)
 runs N at a time (``wam.stages``: an experiment's evaluations start once its runs are trained,
 the stages of one run folder one after another). Each process is deterministic, so the jobs
-change wall times only; each training process is one job of its sweep (``sweep_jobs``), the
+change wall times only; each training process is one job of its sweep (``wam.runs.sweeps``), the
 same run as the ``-m`` sweep gives.
 """
 
@@ -39,13 +39,11 @@ import tempfile
 import time
 from pathlib import Path
 
-import yaml
-
-from hydra_plugins.wam_range_sweeper.range_sweeper import sweep_jobs
 from wam.commands import ArgumentParser
 from wam.files import atomic_write_json
 from wam.provenance import git_commit, machine
 from wam.runs.folders import find_run, matching_runs, read_config
+from wam.runs.sweeps import sweep_file_jobs
 from wam.stages import Stage, join, run_stages
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -166,13 +164,10 @@ def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]
 
 def train_stages(name: str, extra: list[str]) -> list[Stage]:
     """One ``wam.run`` process per job of ``sweeps/<name>.yaml`` (the sweep's own expansion,
-    ``sweep_jobs``: the same runs as ``python -m wam.run --config-dir sweeps --config-name
+    ``wam.runs.sweeps``: the same runs as ``python -m wam.run --config-dir sweeps --config-name
     <name> -m <extra>``)."""
-    sweep = yaml.safe_load((ROOT / "sweeps" / f"{name}.yaml").read_text()) or {}
-    params = ((sweep.get("hydra") or {}).get("sweeper") or {}).get("params") or {}
     return [Stage(f"train {name}", ["-m", "wam.run", "--config-dir", "sweeps", "--config-name",
-                                    name, *job])
-            for job in sweep_jobs({str(k): str(v) for k, v in params.items()}, extra)]
+                                    name, *job]) for job in sweep_file_jobs(name, extra)]
 
 
 def experiment_stages(preset: str, runs: Path, experiment: str) -> list[Stage]:
