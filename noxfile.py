@@ -55,7 +55,8 @@ def typecheck(session: nox.Session) -> None:
 
 @nox.session
 def bench(session: nox.Session) -> None:
-    """Speed figures (printed, never asserted): topology (numpy and numba), env step, policy."""
+    """Speed figures (printed, never asserted): topology (numpy and numba), env step, policy,
+    deploy, ONNX, and the chain with one and two processes at a time."""
     _install(session)
     session.install("numba>=0.59")
     for script in sorted(os.listdir("benchmarks")):
