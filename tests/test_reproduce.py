@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -209,3 +210,30 @@ def test_a_train_stage_makes_the_run_the_sweep_made(experiment: str, job: int) -
     name = run_name(config)
     folder = PUBLISHED / experiment / name / f"seed={config['seed']}"
     assert (folder / "summary.json").is_file(), f"{name} is not a published {experiment} run"
+
+
+@pytest.mark.parametrize("drift", [0.0, 5.0])
+def test_check_reevaluates_every_shipped_policy_and_compares(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], drift: float) -> None:
+    """``--check`` evaluates each shipped policy (one stage per run folder, its protocols) and
+    fails when the fresh tables move beyond the tolerance."""
+    seen: list[Stage] = []
+    monkeypatch.setattr(reproduce, "run_stages",
+                        lambda stages, jobs, timings, cwd, logs: seen.extend(stages))
+
+    def report(stage: str, args: list[str], timings: dict) -> None:
+        results = json.loads((reproduce.REPORTS / "results.json").read_text())
+        for row in results["success"].values():
+            if row is not None:
+                row["mean"] += drift
+        out = Path(args[args.index("--out") + 1])
+        out.mkdir(parents=True)
+        (out / "results.json").write_text(json.dumps(results))
+
+    monkeypatch.setattr(reproduce, "_run", report)
+    assert reproduce.check(jobs=2) == (1 if drift else 0)
+    experiments = [w["experiment"] for w in reproduce.EVAL_RUNS]
+    assert [Path(str(s.folder)).parts[-3] for s in seen] == experiments
+    assert all(s.name == "evaluate" and s.args[:2] == ["-m", "wam.evaluate"] for s in seen)
+    out = capsys.readouterr().out
+    assert ("FAILED" in out) == bool(drift) and "2 at a time" in out

@@ -221,10 +221,12 @@ def transport_stages(preset: str, run_dir: Path) -> list[tuple[str, list[str]]]:
             for stage, task in TRANSPORTS]
 
 
-def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
-    """Re-evaluate the committed policies and compare the tables with ``reports/results.json``."""
+def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT, jobs: int = 1) -> int:
+    """Re-evaluate the committed policies (``jobs`` at a time) and compare the tables with
+    ``reports/results.json``."""
     committed = json.loads((REPORTS / "results.json").read_text())
     timings: dict[str, float] = {}
+    t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         runs = Path(tmp) / "runs"
         shutil.copytree(PUBLISHED, runs)
@@ -240,11 +242,13 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
             print(f"error: shipped policy does not match {shown}: "
                   f"{problems[0]}{more}", file=sys.stderr)
             return 2
+        stages = []
         for run in shipped_runs(runs):
             if (run / "final_model.zip").exists():
                 shutil.rmtree(run / "eval", ignore_errors=True)
-                _run("evaluate", ["-m", "wam.evaluate", f"run_dir='{run}'",
-                                  *evaluation_args(run, True)], timings)
+                stages.append(Stage("evaluate", ["-m", "wam.evaluate", f"run_dir='{run}'",
+                                                 *evaluation_args(run, True)], str(run)))
+        run_stages(stages, jobs, timings, ROOT, Path(tmp) / "logs" if jobs > 1 else None)
         _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
              timings)
         fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())
@@ -253,7 +257,7 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT) -> int:
         print(f"[check] {line}")
     print(f"[check] {'FAILED' if problems else 'tables reproduced'} "
           f"(tolerance: success ±{tolerance_pct} pp, Γ ±{LINKING_TOLERANCE}); "
-          f"{sum(timings.values()):.0f} s")
+          f"{time.perf_counter() - t0:.0f} s wall, {jobs} at a time")
     return 1 if problems else 0
 
 
@@ -333,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
                         "another, output on the console)")
     args = parser.parse_args(legacy_preset(sys.argv[1:] if argv is None else argv))
     if args.check:
-        return check()
+        return check(jobs=args.jobs)
     if args.preset == "smoke":
         scratch = Path(tempfile.mkdtemp(prefix="wam-smoke-"))
         runs, out = args.runs or scratch / "runs", scratch / "reports"
