@@ -1,8 +1,9 @@
 """``python -m wam.reproduce``: the whole chain — train, evaluate, publish, report — timed.
 
 Presets:
-- ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), a horizontal policy,
-  every evaluation protocol on the W+L seed-0 policy and the horizontal policy, transport (drag
+- ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), the horizontal policy
+  (``horizontal_buoyant_long``: buoyant water, 15 000 episodes; ``horizontal``: the 3000-episode
+  one with the anchor weld, the earlier budget), every evaluation protocol on the W+L seed-0 policy and the horizontal policy, transport (drag
   in the run's water and in buoyant water;
   lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
   calibration, then the compact results are published into ``reports/runs`` and the report is
@@ -13,7 +14,8 @@ Presets:
   representation's seed 0) and on the Table II conditions, the noise protocol for the ``wide``
   runs; the ``wide`` W+L seed-0 policy is shipped beside the paper one.
   The water experiments (issue #14): the horizontal policy trained in buoyant water and with
-  ``algo=perceive`` (``WATER_EXPERIMENTS``), the shipped policies' Table II conditions in the other
+  ``algo=perceive`` for 3000 episodes, and with the anchor weld for the shipped budget
+  (``WATER_EXPERIMENTS``), the shipped policies' Table II conditions in the other
   water model (``protocols=[water]``), the cradle lift of the horizontal policy out of buoyant
   water (``task=cradle``), and the calibration's scripted holds and lifts in both waters.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
@@ -52,14 +54,16 @@ PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
 """SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
 EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
-             {"experiment": "horizontal", "obs.name": "wl", "seed": 0},
+             {"experiment": "horizontal_buoyant_long", "obs.name": "wl", "seed": 0},
              {"experiment": "wide", "obs.name": "wl", "seed": 0})
 """The shipped policies, found by their configs (``wam.runs.folders.find_run``; never by folder
 names, which hold the config's hash): every protocol, and their ``final_model.zip`` is
 published."""
-WATER_EXPERIMENTS = ("horizontal_buoyant", "horizontal_buoyant_perceive", "horizontal_perceive")
-"""The horizontal runs of the water section (``sweeps/<name>.yaml`` each)."""
-EXPERIMENTS = ("ablation", "horizontal", "wide", *WATER_EXPERIMENTS)
+WATER_EXPERIMENTS = ("horizontal_buoyant", "horizontal_buoyant_perceive", "horizontal_perceive",
+                     "horizontal_long")
+"""The other horizontal runs of the water section (``sweeps/<name>.yaml`` each): 3000 episodes
+in each water and algorithm, and the shipped budget (15 000) with the anchor weld."""
+EXPERIMENTS = ("ablation", "horizontal_buoyant_long", "horizontal", "wide", *WATER_EXPERIMENTS)
 """The experiments the chain trains (``sweeps/<name>.yaml`` each)."""
 GRID_EXPERIMENTS = ("ablation", "wide")
 """Upright experiments whose every run is evaluated on the generalisation grid."""
@@ -198,14 +202,15 @@ def experiment_stages(preset: str, runs: Path, experiment: str) -> list[Stage]:
 
 
 def evaluation_args(run_dir: Path, shipped: bool) -> list[str]:
-    """The protocols of a run of the chain (its experiment and seed read from its config): the
-    shipped policies every protocol (upright ones the grid too); the ``wide`` runs Table II,
+    """The protocols of a run of the chain (its scenario, experiment and seed read from its
+    config): the shipped policies every protocol (horizontal: the defaults; upright ones the
+    grid too); the ``wide`` runs Table II,
     floating, noise and the grid; the paper-protocol runs Table II, floating and the grid; the
     controls for seed 0."""
     config = read_config(run_dir)
     experiment, seed = config.get("experiment"), int(config.get("seed", 0))
     controls = [f"generalization.control_episodes={CONTROL_EPISODES if seed == 0 else 0}"]
-    if experiment == "horizontal":
+    if (config.get("scenario") or {}).get("name") == "horizontal":
         return []
     if shipped:
         return ["protocols=[success,floating,noise,pictures,generalization]", *controls]

@@ -312,9 +312,10 @@ def test_checkpoint_timesteps(state: dict, ok: bool) -> None:
 
 def test_committed_manifest_pins_the_shipped_policies() -> None:
     records = read_manifest(REPO / "reports" / "policies.json")
-    where = {"upright-paper-wl": {"experiment": "ablation", "obs.name": "wl", "seed": 0},
-             "horizontal-paper-wl": {"experiment": "horizontal", "seed": 0},
-             "upright-wide-wl": {"experiment": "wide", "obs.name": "wl", "seed": 0}}
+    from wam.reproduce import EVAL_RUNS
+
+    where = dict(zip(("upright-paper-wl", "horizontal-paper-wl", "upright-wide-wl"), EVAL_RUNS,
+                     strict=True))
     assert {r["name"]: r["run_dir"] for r in records} == {
         name: find_run(REPO / "reports" / "runs", w).relative_to(REPO).as_posix()
         for name, w in where.items()}

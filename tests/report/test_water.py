@@ -107,9 +107,10 @@ def test_horizontal_online_curves_and_holds(tmp_path: Path) -> None:
     fig = water.online_figure(table)
     assert len(fig.axes[0].lines) == 2            # the run and the threshold
     assert water.horizontal_holds(tmp_path) is None
-    (run / "eval" / "holds.json").write_text(json.dumps({"horizontal": {"linking": 1.6}}))
-    holds = water.horizontal_holds(tmp_path)
-    assert holds is not None and holds[0] == {"horizontal": {"linking": 1.6}}
+    floating = make_run(tmp_path, "h2", scenario="horizontal", buoyant=None, trained="buoyant")
+    (floating / "eval" / "holds.json").write_text(json.dumps({"horizontal": {"linking": 1.6}}))
+    holds = water.horizontal_holds(tmp_path)  # the shipped one's, whichever water it trained in
+    assert holds is not None and holds == ({"horizontal": {"linking": 1.6}}, floating / "eval")
     lines = "\n".join(water.markdown_lines({"cradle": [{}]}, [water.FIGURES[0]]))
     assert water.FIGURES[0] in lines and water.FIGURES[1] not in lines
 

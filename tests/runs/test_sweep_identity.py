@@ -21,7 +21,9 @@ PUBLISHED = REPO / "reports" / "runs"
                                                *((name, ["train.episodes=3000"]) for name in (
                                                    "horizontal_buoyant",
                                                    "horizontal_buoyant_perceive",
-                                                   "horizontal_perceive"))])
+                                                   "horizontal_perceive")),
+                                               *((name, ["train.episodes=15000"]) for name in (
+                                                   "horizontal_long", "horizontal_buoyant_long"))])
 def test_todays_sweeps_name_the_committed_folders(preset: str, sweep: list[str]) -> None:
     """Rerunning a paper sweep finds its published runs (a schema key added without an
     ``ADDED_KEYS`` entry would rename every run and fails here)."""

@@ -174,11 +174,11 @@ def online_figure(table: pd.DataFrame) -> Figure:
 
 
 def horizontal_holds(root: Path) -> tuple[dict[str, Any], Path] | None:
-    """``holds.json`` and the eval folder of the horizontal run with rendered holds that trained
-    with the anchor weld (the shipped horizontal policy), if any."""
+    """``holds.json`` and the eval folder of the horizontal run with rendered holds (the chain
+    renders only the shipped horizontal policy's), if any."""
     for run, cfg in _runs(root):
         holds = run / "eval" / "holds.json"
-        if cfg["scenario"]["name"] == "horizontal" and _water(cfg) == "anchor" and holds.exists():
+        if cfg["scenario"]["name"] == "horizontal" and holds.exists():
             return yaml.safe_load(holds.read_text()), run / "eval"
     return None
 
@@ -311,8 +311,9 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
                   f"training episodes, mean of {SMOOTH}).", ""]
     if FIGURES[1] in files:
         lines += [f"![horizontal holds]({FIGURES[1]})", "",
-                  "Final holds of the shipped horizontal policy (anchor weld, waves) on the "
-                  "three bodies, the captions' Γ is Γ_H (`protocols=[pictures]`).", ""]
+                  "Final holds of the shipped horizontal policy (waves, in the water it "
+                  "trained in) on the three bodies, the captions' Γ is Γ_H "
+                  "(`protocols=[pictures]`).", ""]
     cradle = pd.DataFrame(res.get("cradle") or [])
     if not cradle.empty:
         lines += ["Cradle lift out of buoyant water (`python -m wam.transport ... task=cradle "
