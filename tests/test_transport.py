@@ -245,6 +245,7 @@ def test_cli_cradle_needs_buoyant_water(tiny_run: Any, cli: Cli, tmp_path: Path)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "needs buoyant water" in lines[0] and "water=buoyant" in lines[0]
+    assert "this run's is env.water=anchor" in lines[0]
     assert not (run_dir / "eval" / "transport.csv").exists()
     proc = cli("transport", f"run_dir={quoted(run_dir)}", "water=sea", timeout=60)
     assert proc.returncode == 2 and proc.stderr.strip().startswith("error: water='sea'")
@@ -267,6 +268,9 @@ def test_cli_takes_a_shipped_policy_by_name(cli: Cli) -> None:
     assert proc.returncode == 2
     line = proc.stderr.strip()
     assert line.startswith("error: policy='nonesuch'") and "horizontal-paper-wl" in line
-    proc = cli("transport", "run_dir=horizontal-paper-wl", "task=cradle", timeout=120)
-    assert proc.returncode == 2  # resolved to the horizontal run, whose water is the anchor
-    assert "env.water=anchor" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    # resolved to the shipped horizontal run (buoyant), refused before anything is written
+    proc = cli("transport", "run_dir=horizontal-paper-wl", "task=cradle", "water=anchor",
+               timeout=120)
+    assert proc.returncode == 2
+    assert "water=anchor was given" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1

@@ -370,8 +370,10 @@ def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
     cfg, model = load_run(run_dir)
     water = settings.water or str(cfg.env.water)
     if settings.task == "cradle" and water != "buoyant":
+        given = (f"water={water} was given" if settings.water else
+                 f"this run's is env.water={water}")
         raise ValueError(f"task=cradle lifts the person out of the water and needs buoyant "
-                         f"water; this run's is env.water={water} (add water=buoyant)")
+                         f"water; {given} (use water=buoyant)")
     out = run_dir / "eval"
     out.mkdir(exist_ok=True)
     task = settings.task
