@@ -3,8 +3,8 @@
 Presets:
 - ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), the horizontal policy
   (``horizontal_buoyant_long``: buoyant water, 15 000 episodes; ``horizontal``: the 3000-episode
-  one with the anchor weld, the earlier budget), every evaluation protocol on the W+L seed-0 policy and the horizontal policy, transport (drag
-  in the run's water and in buoyant water;
+  one with the anchor weld, the earlier budget), every evaluation protocol on the W+L seed-0
+  policy and the horizontal policy, transport (drag in the run's water and in buoyant water;
   lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
   calibration, then the compact results are published into ``reports/runs`` and the report is
   written to ``reports/``.
