@@ -7,7 +7,9 @@ the shoulders or the body's centre line; ``results`` is the upright scenario's ﾎ
 the horizontal one's ﾎ点H, both with the paper's ``anchor`` water; ``water`` the same tables with
 every other water model, ``water["buoyant"][scenario]``, ``wam.sim.water``; ``horizontal_height``
 the scripted cradle's ﾎ点H on each still body placed higher or lower, per water model;
-``cradle_lift`` the scripted cradle lifting each body out of still buoyant water) and
+``cradle_lift`` the scripted cradle lifting each body out of still buoyant water;
+``grid_reach`` the generalisation grid's conditions where the scripted hold does not pass,
+with the best hold a search finds there, ``wam.reach``) and
 ``calibration_holds.png`` (the scripted holds on the still bodies, one row per scenario, the
 linking in the captions).
 """
@@ -19,14 +21,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from omegaconf import OmegaConf
 
+from wam.cli import CONF_DIR
 from wam.commands import ArgumentParser
 from wam.config import EnvConf
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import scripted_policy
 from wam.files import atomic_write_bytes, atomic_write_json
+from wam.generalization import GRID_SEED, load_grid
 from wam.provenance import git_commit, machine
+from wam.reach import grid_reach
 from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
@@ -39,6 +45,14 @@ POLICIES = ("scripted", "zero", "random")
 ACTION_SCALE = EnvConf.action_scale
 """The env's default action scale (rad per unit action), used by the scripted lift."""
 LINKING_SYMBOL = {"upright": "ﾎ点U", "horizontal": "ﾎ点H"}
+GRID_CONFIG = CONF_DIR / "generalization" / "default.yaml"
+"""The generalisation grid whose reach is calibrated (the one ``protocols=[generalization]``
+evaluates by default)."""
+
+
+def default_grid_reach() -> dict[str, Any]:
+    """``wam.reach.grid_reach`` on the default generalisation grid, at the grid's seed."""
+    return grid_reach(load_grid(OmegaConf.load(GRID_CONFIG).conditions), GRID_SEED)
 
 
 def episode(env: HoldingEnv, policy: str, seed: int, rng: np.random.Generator) -> dict:
@@ -177,11 +191,13 @@ def main(argv: list[str] | None = None) -> None:
              for mode in WATER_MODES if mode != "anchor"}
     heights = {mode: height_profile("horizontal", mode) for mode in WATER_MODES}
     lifts = cradle_lift_profile()
+    reach = default_grid_reach()
     atomic_write_json(args.out / "calibration.json", {"results": results["upright"],
                                                       "horizontal": results["horizontal"],
                                                       "water": water,
                                                       "horizontal_height": heights,
                                                       "cradle_lift": lifts,
+                                                      "grid_reach": reach,
                                                       "git_commit": git_commit(),
                                                       "machine": machine()})
     try:
@@ -195,6 +211,10 @@ def main(argv: list[str] | None = None) -> None:
             print(f"{scenario:10s} {key:28s} {LINKING_SYMBOL[scenario]} mean "
                   f"{value['linking_mean']:.2f} "
                   f"[{value['linking_min']:.2f}, {value['linking_max']:.2f}]")
+    for name, row in reach.items():
+        if row["searched"] is not None:
+            print(f"grid reach {name:14s} scripted ﾎ点U {row['scripted']:.2f}, best searched "
+                  f"pose {row['searched']:.2f}")
 
 
 if __name__ == "__main__":

@@ -12,12 +12,12 @@ with some keys of a training domain changed (``wam.envs.domain.Domain``). For ea
 closed − open is what the policy gains from perceiving what happens during the episode;
 closed − shuffled what it gains from perceiving anything at all. Beside each condition the
 scripted reference hold's final Γ on a still body at the placement's centre (``reachable``)
-shows whether a good hold exists there at all, so an unreachable condition is visible as such.
+shows whether that fixed pose holds there; where it does not, the calibration searches for any
+pose that does (``wam.reach``), so a condition no hold can pass is visible as such.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,8 +29,7 @@ from sb3_contrib import RecurrentPPO
 from wam.agents.factory import env_kwargs, make_vec_env
 from wam.agents.rollout import EpisodeRecord, run_episodes
 from wam.envs.domain import Domain, from_dict
-from wam.envs.holding import HoldingEnv
-from wam.envs.scripted import scripted_policy
+from wam.reach import condition_env, fixed_offset, scripted_linking
 from wam.sim.humanoid import make_params
 from wam.sim.motion import MotionParams
 
@@ -120,20 +119,12 @@ def reachable(cfg: DictConfig, grid: dict[str, Condition]) -> pd.DataFrame:
     whatever the run's ``env.action``: the reference is the same for every run."""
     rows = []
     for condition in grid.values():
-        domain = dataclasses.replace(condition.domain, drift_prob=0.0, amplitude=None,
-                                     period=None)
-        kwargs = dict(condition_kwargs(cfg, condition), domain=domain,
-                      motion=MotionParams(name="still"), action="delta")
-        env = HoldingEnv(**kwargs)
-        script = scripted_policy(env.scenario, env.action_scale, env.start_qpos)
-        offset = list(domain.offset) if domain.offset is not None else [0.0, 0.0]
-        env.reset(seed=GRID_SEED, options={"offset": offset})
-        info: dict[str, Any] = {}
-        for _ in range(env.max_steps):
-            _, _, _, _, info = env.step(script(env.scene.arm_qpos()))
-        env.close()
+        env = condition_env(condition.domain, dict(condition_kwargs(cfg, condition),
+                                                   action="delta"))
         rows.append({"condition": condition.name, "kind": condition.kind,
-                     "scripted_linking": float(info["linking"])})
+                     "scripted_linking": scripted_linking(env, fixed_offset(condition.domain),
+                                                          GRID_SEED)})
+        env.close()
     return pd.DataFrame(rows, columns=REACHABLE_COLUMNS)
 
 

@@ -166,3 +166,23 @@ def test_noise_cost_sentence() -> None:
     assert noise_cost_sentence(rows) == (
         "σ = 0.3 m costs the `wide` policies, in success (mean over seeds): "
         "W+L 17.8 points (98.4 → 80.6 %), P 2.4 points (96.6 → 94.2 %).")
+
+
+def test_searched_holds_come_from_the_calibration(root: Path) -> None:
+    """``results`` maps the calibration's ``grid_reach`` onto the grid (absent: not searched);
+    the section shows it per row and names the conditions where no searched hold passes, with
+    the `wide` W+L figures over the other extrapolation conditions beside the targets."""
+    from wam.report.generalization import markdown_lines, results
+
+    calibration = {"grid_reach": {"c1": {"searched": None}, "c2": {"searched": 1.2}}}
+    res = results(root, calibration)
+    by = {(r["condition"], r["obs"], r["domain"]): r["searched_linking"] for r in res["grid"]}
+    assert by[("c1", "wl", "wide")] is None and by[("c2", "pos", "wide")] == 1.2
+    text = "\n".join(markdown_lines(res))
+    assert "| c2 | extrapolation | wide | W+L | 2 | 38 ± 18 | – | – | – | – | 1.20 |" in text
+    assert ("- No searched hold passes at c2 (best Γ 1.20)" in text
+            and "`wide` W+L reaches 62.5 % (worst c1: 62.5 %)" in text)
+    # a hold found everywhere (or no calibration): no such sentence
+    assert "No searched hold" not in "\n".join(markdown_lines(results(root)))
+    found = {"grid_reach": {"c2": {"searched": 1.8}}}
+    assert "No searched hold" not in "\n".join(markdown_lines(results(root, found)))

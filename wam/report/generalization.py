@@ -12,6 +12,7 @@ seeds of the mean closed-loop success over the grid.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -261,15 +262,25 @@ def _records(frame: pd.DataFrame) -> list[dict[str, Any]]:
              for k, v in row.items()} for row in frame.to_dict("records")]
 
 
-def results(root: Path) -> dict[str, Any]:
+def results(root: Path, calibration: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Everything the report shows of the generalisation experiments, JSON-ready (empty dict
-    when no run below ``root`` has a generalisation evaluation)."""
+    when no run below ``root`` has a generalisation evaluation).
+
+    Args:
+        root: the runs root.
+        calibration: ``calibration.json``; its ``grid_reach`` (``wam.reach``) gives each
+            condition's searched hold (``searched_linking``; absent: not searched).
+    """
     frame = collect_generalization(root)
     if frame.empty:
         return {}
     table = generalization_table(frame)
     reach = reachable_table(root).set_index("condition")["scripted_linking"]
     table["scripted_linking"] = table["condition"].map(reach)
+    searched = {name: row.get("searched")
+                for name, row in ((calibration or {}).get("grid_reach") or {}).items()}
+    table["searched_linking"] = table["condition"].map(
+        lambda c: np.nan if searched.get(c) is None else float(searched[c]))
     out: dict[str, Any] = {"grid": _records(table), "ordering": {}, "targets": {}}
     for domain in dict.fromkeys(frame["domain"]):
         for kind in (None, "extrapolation"):
@@ -371,11 +382,15 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
              "first seeds' 50 episodes): closed loop, open loop (first observation fed at "
              "every step), shuffled (another episode's observations), gap = closed − open "
              "(points, same episodes). Γ_scripted: the scripted reference hold on a still body "
-             "at the condition (a fixed pose: below 1.5 means no such fixed hold exists there).",
+             "at the condition (a fixed pose: below 1.5 means that pose does not hold there). "
+             "Γ_search: where it does not, the best hold a search over mirrored arm poses "
+             "finds on the still body there (kinematic, at most 5 mm inside the body; "
+             "`wam.reach`, in the calibration): above 1.5 a hold exists, below it none was "
+             "found.",
              "", "| condition | kind | trained on | obs | n | closed | open | shuffled | gap | "
-             "Γ_scripted |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "Γ_scripted | Γ_search |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in res["grid"]:
-        scripted = r.get("scripted_linking")
+        scripted, search = r.get("scripted_linking"), r.get("searched_linking")
         lines.append(
             f"| {r['condition']} | {r['kind']} | {r['domain']} | "
             f"{OBS_LABELS.get(r['obs'], r['obs'])} | {r['n']} | "
@@ -383,7 +398,8 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
             f"{_pm(r.get('open_mean'), r.get('open_sd'))} | "
             f"{_pm(r.get('shuffled_mean'), r.get('shuffled_sd'))} | "
             f"{_pm(r.get('gap_open_mean'), r.get('gap_open_sd'))} | "
-            f"{'–' if scripted is None else f'{scripted:.2f}'} |")
+            f"{'–' if scripted is None else f'{scripted:.2f}'} | "
+            f"{'–' if search is None else f'{search:.2f}'} |")
     lines += ["", *findings(res["grid"])]
     lines += ["", "Ordering of the representations (mean closed-loop success over the "
               "conditions; paired bootstrap over seeds, 95 % interval of the difference):", ""]
@@ -417,4 +433,37 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
             where = f" ({t['condition']})" if "condition" in t else ""
             lines.append(f"| {name} | {t['value']:.1f}{where} | {t['target']} | "
                          f"{t['n_seeds']} | {'met' if t['met'] else 'missed'} |")
+        lines += reach_sentences(res["grid"])
     return [*lines, ""]
+
+
+def reach_sentences(grid: list[dict[str, Any]]) -> list[str]:
+    """What the reach search says about the extrapolation targets: the conditions where no
+    searched hold passes and the `wide` W+L mean and minimum over the others, beside (not
+    instead of) the targets' values (no lines when every searched condition has a hold).
+
+    Args:
+        grid: the grid rows (``results()["grid"]``).
+    """
+    frame = pd.DataFrame(grid)
+    if "searched_linking" not in frame:
+        return []
+    no_hold = frame[frame["searched_linking"].notna()
+                    & (frame["searched_linking"] <= SUCCESS_THRESHOLD)]
+    if no_hold.empty:
+        return []
+    names = list(dict.fromkeys(no_hold["condition"]))
+    best = no_hold.groupby("condition")["searched_linking"].first()
+    wl = frame[(frame["domain"] == "wide") & (frame["obs"] == "wl")
+               & (frame["kind"] == "extrapolation")]
+    rest = wl[~wl["condition"].isin(names)]
+    text = ("- No searched hold passes at " + ", ".join(f"{c} (best Γ {best[c]:.2f})"
+                                                       for c in names)
+            + ": the scene itself puts a full hold there out of Baxter's reach (as far as "
+            "the search finds), and the extrapolation targets count it.")
+    if len(rest):
+        worst = str(rest.loc[rest["closed_mean"].idxmin(), "condition"])
+        text += (f" Over the other extrapolation conditions `wide` W+L reaches "
+                 f"{rest['closed_mean'].mean():.1f} % (worst {worst}: "
+                 f"{rest['closed_mean'].min():.1f} %); the targets stay as measured above.")
+    return ["", text]

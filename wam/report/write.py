@@ -132,7 +132,8 @@ def write_report(
     frames = transport_frames(collection)
     for task, png in frames.items():
         payload[f"transport_{task}_frames.png"] = png.read_bytes()
-    results["generalization"] = generalization.results(collection.root)
+    results["generalization"] = generalization.results(collection.root,
+                                                        meta.get("calibration"))
     if results["generalization"]:
         grid = pd.DataFrame(results["generalization"]["grid"])
         payload["fig_generalization.png"] = generalization.figure_png(grid)
