@@ -2,8 +2,9 @@
 
 Presets:
 - ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), the horizontal policy
-  (``horizontal_buoyant_long``: buoyant water, 15 000 episodes; ``horizontal``: the 3000-episode
-  one with the anchor weld, the earlier budget), every evaluation protocol on the W+L seed-0
+  (``horizontal_buoyant_perceive_long``: buoyant water, ``algo=perceive``, 15 000 episodes,
+  seed 1; ``horizontal``: the 3000-episode one with the anchor weld, the earlier budget),
+  every evaluation protocol on the W+L seed-0
   policy and the horizontal policy, transport (drag in the run's water and in buoyant water;
   lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
   calibration, then the compact results are published into ``reports/runs`` and the report is
@@ -14,8 +15,8 @@ Presets:
   representation's seed 0) and on the Table II conditions, the noise protocol for the ``wide``
   runs; the ``wide`` W+L seed-0 policy is shipped beside the paper one.
   The water experiments (issue #14): the horizontal policy trained in buoyant water and with
-  ``algo=perceive`` for 3000 episodes, and with the anchor weld for the shipped budget
-  (``WATER_EXPERIMENTS``), the shipped policies' Table II conditions in the other
+  ``algo=perceive`` for 3000 episodes, and with ``algo=fast`` for the shipped budget in either
+  water (``WATER_EXPERIMENTS``), the shipped policies' Table II conditions in the other
   water model (``protocols=[water]``), the cradle lift of the horizontal policy out of buoyant
   water (``task=cradle``), and the calibration's scripted holds and lifts in both waters.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
@@ -54,16 +55,17 @@ PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
 """SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
 EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
-             {"experiment": "horizontal_buoyant_long", "obs.name": "wl", "seed": 0},
+             {"experiment": "horizontal_buoyant_perceive_long", "obs.name": "wl", "seed": 1},
              {"experiment": "wide", "obs.name": "wl", "seed": 0})
 """The shipped policies, found by their configs (``wam.runs.folders.find_run``; never by folder
 names, which hold the config's hash): every protocol, and their ``final_model.zip`` is
 published."""
 WATER_EXPERIMENTS = ("horizontal_buoyant", "horizontal_buoyant_perceive", "horizontal_perceive",
-                     "horizontal_long")
+                     "horizontal_long", "horizontal_buoyant_long")
 """The other horizontal runs of the water section (``sweeps/<name>.yaml`` each): 3000 episodes
-in each water and algorithm, and the shipped budget (15 000) with the anchor weld."""
-EXPERIMENTS = ("ablation", "horizontal_buoyant_long", "horizontal", "wide", *WATER_EXPERIMENTS)
+in each water and algorithm, and the shipped budget (15 000) with ``algo=fast`` in each water."""
+EXPERIMENTS = ("ablation", "horizontal_buoyant_perceive_long", "horizontal", "wide",
+               *WATER_EXPERIMENTS)
 """The experiments the chain trains (``sweeps/<name>.yaml`` each)."""
 GRID_EXPERIMENTS = ("ablation", "wide")
 """Upright experiments whose every run is evaluated on the generalisation grid."""

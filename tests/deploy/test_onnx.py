@@ -30,7 +30,7 @@ from wam.sim.baxter import TORSO_HEIGHT  # noqa: E402
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = {
     "upright": resolve_policy("upright-paper-wl"),
-    "horizontal": resolve_policy("horizontal-paper-wl"),
+    "horizontal": resolve_policy("horizontal-paper-wl-seed1"),
 }
 
 

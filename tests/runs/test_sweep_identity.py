@@ -23,12 +23,15 @@ PUBLISHED = REPO / "reports" / "runs"
                                                    "horizontal_buoyant_perceive",
                                                    "horizontal_perceive")),
                                                *((name, ["train.episodes=15000"]) for name in (
-                                                   "horizontal_long", "horizontal_buoyant_long"))])
+                                                   "horizontal_long", "horizontal_buoyant_long")),
+                                               ("horizontal_buoyant_perceive_long",
+                                                ["train.episodes=15000", "seed=1"])])
 def test_todays_sweeps_name_the_committed_folders(preset: str, sweep: list[str]) -> None:
     """Rerunning a paper sweep finds its published runs (a schema key added without an
     ``ADDED_KEYS`` entry would rename every run and fails here)."""
     register_configs()
+    seed = next((int(o.split("=")[1]) for o in sweep if o.startswith("seed=")), 0)
     with initialize_config_dir(config_dir=str(REPO / "sweeps"), version_base="1.3"):
-        cfg = validate(compose(config_name=preset, overrides=[
-            f"hydra.searchpath=[file://{CONF_DIR}]", *sweep, "seed=0"]))  # the sweeper's params
-    assert (PUBLISHED / preset / run_name(cfg) / "seed=0" / "summary.json").is_file()
+        cfg = validate(compose(config_name=preset, overrides=[  # the sweeper's params
+            f"hydra.searchpath=[file://{CONF_DIR}]", f"seed={seed}", *sweep]))
+    assert (PUBLISHED / preset / run_name(cfg) / f"seed={seed}" / "summary.json").is_file()
