@@ -185,6 +185,18 @@ def test_train_stages_are_the_sweeps_jobs(preset: str, n: int) -> None:
     assert [s.args[6:] for s in horizontal] == [["seed=0", "train.episodes=3000"]]
 
 
+def test_smoke_trains_the_shipped_seed_of_each_experiment() -> None:
+    """The smoke chain trains one seed per sweep: the one its evaluations look for."""
+    assert "seed=1" in reproduce.smoke_train("horizontal_buoyant_perceive_long")
+    assert "seed=0" in reproduce.smoke_train("ablation")
+    assert "seed=0" in reproduce.smoke_train("horizontal_long")
+    for name in reproduce.EXPERIMENTS:
+        args = reproduce.smoke_train(name)
+        assert sum(a.startswith("seed=") for a in args) == 1
+        assert [a for a in args if not a.startswith("seed=")] == [
+            a for a in reproduce.SMOKE_TRAIN if not a.startswith("seed=")]
+
+
 def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatch,
                                                   tmp_path: Path) -> None:
     _runs(tmp_path / "runs")

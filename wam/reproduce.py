@@ -145,10 +145,9 @@ def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     extra = [f"runs_root={runs}", "train.progress=false"]
-    extra += SMOKE_TRAIN if preset == "smoke" else []
     stages = [Stage("calibrate", ["-m", "wam.calibrate", "--out", str(out)])]
     for name in EXPERIMENTS:
-        trains = train_stages(name, extra)
+        trains = train_stages(name, extra + (smoke_train(name) if preset == "smoke" else []))
         stages += join(trains, functools.partial(experiment_stages, preset, runs, name))
     run_stages(stages, jobs, timings, ROOT,
                runs / ".reproduce" / time.strftime("%Y%m%d-%H%M%S") if jobs > 1 else None)
@@ -166,6 +165,13 @@ def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]
             f"{jobs} at a time) and the chain's wall time, before the report stage."})
     _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)
     return timings
+
+
+def smoke_train(experiment: str) -> list[str]:
+    """``SMOKE_TRAIN`` for ``sweeps/<experiment>.yaml``: one seed, the shipped run's where the
+    experiment ships one (``EVAL_RUNS``; so the chain's evaluations find it), else 0."""
+    seed = next((w["seed"] for w in EVAL_RUNS if w["experiment"] == experiment), 0)
+    return [f"seed={seed}" if arg.startswith("seed=") else arg for arg in SMOKE_TRAIN]
 
 
 def train_stages(name: str, extra: list[str]) -> list[Stage]:
