@@ -78,8 +78,9 @@ def best_hold(env: HoldingEnv, maxiter: int = MAXITER, popsize: int = POPSIZE,
               seed: int = SEARCH_SEED) -> Reach:
     """The mirrored arm pose of greatest kinematic Γ at the env's current placement.
 
-    Starts from the scripted hold (so the result is never below it kinematically) and keeps
-    the body where the env's last reset put it; the arms are left at the best pose.
+    Starts from the scripted hold (so the result scores at least as well as it in the search's
+    objective: Γ less the penetration penalty) and keeps the body where the env's last reset
+    put it; the arms are left at the best pose.
 
     Args:
         env: an upright env after ``reset`` (a still body: the search does not step time).
