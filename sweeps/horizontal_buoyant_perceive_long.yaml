@@ -1,7 +1,7 @@
-# The shipped horizontal policy (issue #14): W+L on the horizontal humanoid in buoyant water with
-# algo=perceive (normalised inputs, a critic with its own LSTM; docs/diagnosis.md), 15 000
-# episodes, seed 1. Seeds 0-4 of this recipe reach 2/85/0/0/40 % in their final evaluations: two
-# seeds in five find the cradle (docs/horizontal.md); the shipped policy is the best one's.
+# The horizontal policy of algo=perceive (normalised inputs, a critic with its own LSTM;
+# docs/diagnosis.md) in buoyant water, 15 000 episodes, 8 envs, seed 1: shipped in session 7 until
+# sweeps/horizontal_buoyant_perceive_envs16.yaml replaced it. Seeds 0-4 of this recipe reach
+# 2/85/0/0/40 % in their final evaluations (docs/horizontal.md); not in the chain.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant_perceive_long -m
 defaults:
   - config

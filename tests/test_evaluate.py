@@ -225,7 +225,7 @@ def test_a_horizontal_run_is_scored_on_the_three_bodies(monkeypatch: pytest.Monk
 
     monkeypatch.setattr(ev, "success_protocol", fake)
     run = tmp_path / "run"
-    shutil.copytree(ev.resolve_policy("horizontal-paper-wl-seed1"), run)
+    shutil.copytree(ev.resolve_policy("horizontal-paper-wl-seed2"), run)
     shutil.rmtree(run / "eval", ignore_errors=True)
     ev.evaluate_run(run, OmegaConf.create({"protocols": ["success"], "batches": 1,
                                            "episodes": 1, "n_envs": 1}))

@@ -129,7 +129,7 @@ def test_shipped_runs_are_found_by_config_whatever_their_hash(tmp_path: Path) ->
         config.write_text(config.read_text().replace("episodes: 2000", "episodes: 32"))
     found = reproduce.shipped_runs(runs)
     assert [p.relative_to(runs).parts[0] for p in found] == [
-        "ablation", "horizontal_buoyant_perceive_long", "wide"]
+        "ablation", "horizontal_buoyant_perceive_envs16", "wide"]
     shutil.rmtree(found[2].parent)
     with pytest.raises(SystemExit, match=r"a shipped run: 0 complete runs with experiment=wide"):
         reproduce.shipped_runs(runs)
@@ -141,10 +141,10 @@ def test_evaluation_args_per_run(tmp_path: Path) -> None:
     runs = _runs(tmp_path / "runs")
     args = reproduce.evaluation_args
     run = {(e, o, s): find_run(runs, {"experiment": e, "obs.name": o, "seed": s})
-           for e, o, s in (("horizontal_buoyant_perceive_long", "wl", 1), ("ablation", "wl", 0),
+           for e, o, s in (("horizontal_buoyant_perceive_envs16", "wl", 2), ("ablation", "wl", 0),
                            ("wide", "pos", 0),
                            ("ablation", "w", 3))}
-    assert args(run["horizontal_buoyant_perceive_long", "wl", 1], True) == []
+    assert args(run["horizontal_buoyant_perceive_envs16", "wl", 2], True) == []
     assert "pictures" in args(run["ablation", "wl", 0], True)[0]
     assert args(run["wide", "pos", 0], False) == [
         "protocols=[success,floating,noise,generalization]",
@@ -153,7 +153,7 @@ def test_evaluation_args_per_run(tmp_path: Path) -> None:
         "protocols=[success,floating,generalization]", "generalization.control_episodes=0"]
 
 
-@pytest.mark.parametrize("experiment", ["ablation", "wide", "horizontal_buoyant_perceive_long"])
+@pytest.mark.parametrize("experiment", ["ablation", "wide", "horizontal_buoyant_perceive_envs16"])
 def test_experiment_stages_evaluate_the_shipped_run_first_then_every_grid_run(
         tmp_path: Path, experiment: str) -> None:
     runs = _runs(tmp_path / "runs")
@@ -187,7 +187,7 @@ def test_train_stages_are_the_sweeps_jobs(preset: str, n: int) -> None:
 
 def test_smoke_trains_the_shipped_seed_of_each_experiment() -> None:
     """The smoke chain trains one seed per sweep: the one its evaluations look for."""
-    assert "seed=1" in reproduce.smoke_train("horizontal_buoyant_perceive_long")
+    assert "seed=2" in reproduce.smoke_train("horizontal_buoyant_perceive_envs16")
     assert "seed=0" in reproduce.smoke_train("ablation")
     assert "seed=0" in reproduce.smoke_train("horizontal_long")
     for name in reproduce.EXPERIMENTS:
@@ -214,7 +214,7 @@ def test_chain_records_the_commit_it_started_from(monkeypatch: pytest.MonkeyPatc
 
 
 @pytest.mark.parametrize(("experiment", "job"), [("ablation", 0), ("horizontal_buoyant_long", 0),
-                                                ("horizontal_buoyant_perceive_long", 0),
+                                                ("horizontal_buoyant_perceive_envs16", 0),
                                                 ("wide", 14)])
 def test_a_train_stage_makes_the_run_the_sweep_made(experiment: str, job: int) -> None:
     """One process per sweep job must give the config (so the folder) of the published run

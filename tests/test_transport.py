@@ -267,9 +267,9 @@ def test_cli_takes_a_shipped_policy_by_name(cli: Cli) -> None:
     proc = cli("transport", "run_dir=nonesuch", timeout=60)
     assert proc.returncode == 2
     line = proc.stderr.strip()
-    assert line.startswith("error: policy='nonesuch'") and "horizontal-paper-wl-seed1" in line
+    assert line.startswith("error: policy='nonesuch'") and "horizontal-paper-wl-seed2" in line
     # resolved to the shipped horizontal run (buoyant), refused before anything is written
-    proc = cli("transport", "run_dir=horizontal-paper-wl-seed1", "task=cradle", "water=anchor",
+    proc = cli("transport", "run_dir=horizontal-paper-wl-seed2", "task=cradle", "water=anchor",
                timeout=120)
     assert proc.returncode == 2
     assert "water=anchor was given" in proc.stderr

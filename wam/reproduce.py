@@ -2,8 +2,9 @@
 
 Presets:
 - ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), the horizontal policy
-  (``horizontal_buoyant_perceive_long``: buoyant water, ``algo=perceive``, 15 000 episodes,
-  seed 1; ``horizontal``: the 3000-episode one with the anchor weld, the earlier budget),
+  (``horizontal_buoyant_perceive_envs16``: buoyant water, ``algo=perceive`` with 16 envs,
+  15 000 episodes, seed 2; ``horizontal``: the 3000-episode one with the anchor weld, the
+  earlier budget),
   every evaluation protocol on the W+L seed-0
   policy and the horizontal policy, transport (drag in the run's water and in buoyant water;
   lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
@@ -55,7 +56,7 @@ PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
 """SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
 EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
-             {"experiment": "horizontal_buoyant_perceive_long", "obs.name": "wl", "seed": 1},
+             {"experiment": "horizontal_buoyant_perceive_envs16", "obs.name": "wl", "seed": 2},
              {"experiment": "wide", "obs.name": "wl", "seed": 0})
 """The shipped policies, found by their configs (``wam.runs.folders.find_run``; never by folder
 names, which hold the config's hash): every protocol, and their ``final_model.zip`` is
@@ -64,7 +65,7 @@ WATER_EXPERIMENTS = ("horizontal_buoyant", "horizontal_buoyant_perceive", "horiz
                      "horizontal_long", "horizontal_buoyant_long")
 """The other horizontal runs of the water section (``sweeps/<name>.yaml`` each): 3000 episodes
 in each water and algorithm, and the shipped budget (15 000) with ``algo=fast`` in each water."""
-EXPERIMENTS = ("ablation", "horizontal_buoyant_perceive_long", "horizontal", "wide",
+EXPERIMENTS = ("ablation", "horizontal_buoyant_perceive_envs16", "horizontal", "wide",
                *WATER_EXPERIMENTS)
 """The experiments the chain trains (``sweeps/<name>.yaml`` each)."""
 GRID_EXPERIMENTS = ("ablation", "wide")

@@ -314,12 +314,12 @@ def test_committed_manifest_pins_the_shipped_policies() -> None:
     records = read_manifest(REPO / "reports" / "policies.json")
     from wam.reproduce import EVAL_RUNS
 
-    where = dict(zip(("upright-paper-wl", "horizontal-paper-wl-seed1", "upright-wide-wl"),
+    where = dict(zip(("upright-paper-wl", "horizontal-paper-wl-seed2", "upright-wide-wl"),
                      EVAL_RUNS, strict=True))
     assert {r["name"]: r["run_dir"] for r in records} == {
         name: find_run(REPO / "reports" / "runs", w).relative_to(REPO).as_posix()
         for name, w in where.items()}
-    assert {r["name"] for r in records} == {"upright-paper-wl", "horizontal-paper-wl-seed1",
+    assert {r["name"] for r in records} == {"upright-paper-wl", "horizontal-paper-wl-seed2",
                                             "upright-wide-wl"}
     assert check_manifest(REPO / "reports" / "policies.json", REPO,
                           published=REPO / "reports" / "runs") == []

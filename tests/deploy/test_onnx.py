@@ -24,13 +24,14 @@ from wam.deploy import HoldingController  # noqa: E402
 from wam.deploy.__main__ import main as deploy_main  # noqa: E402
 from wam.deploy.export import export_actor, export_onnx  # noqa: E402
 from wam.deploy.onnx_policy import FORMAT, METADATA_KEY, OnnxPolicy, parse_metadata  # noqa: E402
+from wam.deploy.plausibility import ImplausibleSkeleton  # noqa: E402
 from wam.envs.holding import HoldingEnv  # noqa: E402
 from wam.sim.baxter import TORSO_HEIGHT  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = {
     "upright": resolve_policy("upright-paper-wl"),
-    "horizontal": resolve_policy("horizontal-paper-wl-seed1"),
+    "horizontal": resolve_policy("horizontal-paper-wl-seed2"),
 }
 
 
@@ -56,8 +57,10 @@ def _sim_inputs(env: HoldingEnv) -> tuple[np.ndarray, dict[str, np.ndarray]]:
 @pytest.mark.parametrize("name", list(SHIPPED))
 def test_onnx_and_torch_controllers_agree_over_whole_episodes(exported: dict[str, Path],
                                                              name: str) -> None:
-    """Same joint targets (<= 1e-5 rad) at every step of three whole episodes; the env is
-    driven by the torch controller's targets, both controllers see the same inputs."""
+    """Same joint targets (<= 1e-5 rad) at every step of three episodes; the env is driven by
+    the torch controller's targets, both controllers see the same inputs. Where the
+    plausibility gate refuses a skeleton (the shipped horizontal policy tips the lying person
+    past 45 degrees in one of them) both refuse it at the same step and that episode ends."""
     run = SHIPPED[name]
     cfg = load_run_config(run / "config.yaml")
     torch_ctrl = HoldingController.load(run)
@@ -68,7 +71,7 @@ def test_onnx_and_torch_controllers_agree_over_whole_episodes(exported: dict[str
         torch_ctrl.laplacian_graph, torch_ctrl.action)
     assert onnx_ctrl.model.settings["max_steps"] == int(cfg.env.max_steps)
     env = HoldingEnv(**env_kwargs(cfg))
-    scale, worst, steps = float(cfg.env.action_scale), 0.0, 0
+    scale, worst, steps, refused = float(cfg.env.action_scale), 0.0, 0, 0
     for seed in range(3):
         env.reset(seed=seed)
         torch_ctrl.reset()
@@ -76,12 +79,18 @@ def test_onnx_and_torch_controllers_agree_over_whole_episodes(exported: dict[str
         terminated = False
         while not terminated:
             q, skeleton = _sim_inputs(env)
-            expected = torch_ctrl.step_array(q, skeleton)
+            try:
+                expected = torch_ctrl.step_array(q, skeleton)
+            except ImplausibleSkeleton:  # the gate refuses: both alike, and the episode ends
+                with pytest.raises(ImplausibleSkeleton):
+                    onnx_ctrl.step_array(q, skeleton)
+                refused += 1
+                break
             got = onnx_ctrl.step_array(q, skeleton)
             worst = max(worst, float(np.abs(got - expected).max()))
             steps += 1
             _, _, terminated, _, _ = env.step(np.clip((expected - q) / scale, -1.0, 1.0))
-    assert steps == 3 * int(cfg.env.max_steps)
+    assert steps >= (3 - refused) * int(cfg.env.max_steps) and refused < 3
     assert worst <= 1e-5
 
 

@@ -24,8 +24,8 @@ PUBLISHED = REPO / "reports" / "runs"
                                                    "horizontal_perceive")),
                                                *((name, ["train.episodes=15000"]) for name in (
                                                    "horizontal_long", "horizontal_buoyant_long")),
-                                               ("horizontal_buoyant_perceive_long",
-                                                ["train.episodes=15000", "seed=1"])])
+                                               ("horizontal_buoyant_perceive_envs16",
+                                                ["train.episodes=15000", "seed=2"])])
 def test_todays_sweeps_name_the_committed_folders(preset: str, sweep: list[str]) -> None:
     """Rerunning a paper sweep finds its published runs (a schema key added without an
     ``ADDED_KEYS`` entry would rename every run and fails here)."""

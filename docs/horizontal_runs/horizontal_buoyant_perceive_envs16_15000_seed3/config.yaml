@@ -1,0 +1,97 @@
+# run horizontal-standard-wl-sigma0.0-16b8cead: identity = the SHA-256 of this config without seed, experiment, runs_root, train.progress (wam/runs/identity.py)
+# overrides: seed=3 train.episodes=15000 experiment=horizontal_buoyant_perceive_envs16 algo=perceive algo.n_envs=16 runs_root=/work/main/runs
+# differs from the defaults: scenario.name=horizontal algo.name=perceive algo.n_envs=16
+#   algo.obs_norm=data algo.critic=separate train.episodes=15000 env.water=buoyant
+scenario:
+  name: horizontal
+body:
+  name: standard
+  height: null
+  shoulder_width: null
+  torso_width: null
+  torso_depth: null
+  upper_arm_length: null
+  forearm_length: null
+  arm_radius: null
+  arm_abduction: null
+  mass: null
+obs:
+  name: wl
+motion:
+  name: waves
+  amplitude: 0.125
+  period: 4.0
+  tilt_pitch: -0.45
+  tilt_roll: 0.15
+algo:
+  name: perceive
+  n_envs: 16
+  n_steps: 20
+  batch_size: 80
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.01
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  initial_std: 0.3679
+  lstm_hidden_size: 128
+  vec_env: subproc
+  lr_schedule: linear
+  obs_norm: data
+  critic: separate
+  memory: lstm
+train:
+  episodes: 15000
+  checkpoint_every: 200
+  eval_every: 10
+  eval_episodes: 1
+  final_eval_episodes: 100
+  progress: true
+  torch_threads: 1
+noise:
+  sigma: 0.0
+env:
+  max_steps: 10
+  action_scale: 0.5
+  beta1: 5.0
+  beta2: 1.0
+  linking_ref: 1.5
+  controller_max_time: 2.0
+  laplacian_graph: step
+  water: buoyant
+  action: delta
+domain:
+  name: paper
+  body:
+    height: null
+    shoulder_width: null
+    torso_width: null
+    torso_depth: null
+    upper_arm_length: null
+    forearm_length: null
+    arm_radius: null
+    arm_abduction: null
+    mass: null
+  square: null
+  offset: null
+  dz: null
+  yaw: null
+  roll: null
+  pitch: null
+  amplitude: null
+  period: null
+  drift_prob: 0.0
+  drift_distance:
+  - 0.0
+  - 0.0
+  drift_duration: 1.0
+  drift_steps:
+  - 2
+  - 6
+  curriculum: 0.0
+experiment: horizontal_buoyant_perceive_envs16
+runs_root: /work/main/runs
+seed: 3
