@@ -69,3 +69,39 @@ def test_reachable_is_the_scripted_delta_hold_whatever_the_runs_action() -> None
         frames.append(reachable(validate(cfg), grid))
     pd.testing.assert_frame_equal(frames[0], frames[1])
     assert frames[0]["scripted_linking"].iloc[0] > 1.0  # the script's hold, not a failure
+
+
+class _ZeroPolicy:
+    """Stands in for a policy: holds the arms still (the draws do not depend on the actions)."""
+
+    def predict(self, obs: dict, state: object = None, episode_start: object = None,
+                deterministic: bool = True) -> tuple:
+        import numpy as np
+
+        return np.zeros((len(obs["writhe"]), 14), dtype=np.float32), state
+
+
+def test_episode_draws_are_the_protocol_episodes_draws() -> None:
+    """The replayed draws are what the protocol's own episodes (subprocess envs, seeded in
+    chunks) recorded at their end, condition by condition; another condition's differ."""
+    from wam.config import Config, validate
+    from wam.envs.domain import RECORD_KEYS
+    from wam.generalization import _episodes, condition_kwargs, condition_seed, episode_draws
+
+    grid = load_grid({"a": {"kind": "interpolation"},
+                      "d": {"kind": "extrapolation", "drift_prob": 1.0,
+                            "drift_distance": [0.1, 0.2], "drift_steps": [0, 1]}})
+    cfg = OmegaConf.structured(Config)
+    cfg.env.max_steps = 2
+    cfg = validate(cfg)
+    records = _episodes(_ZeroPolicy(), condition_kwargs(cfg, grid["d"]), 2, condition_seed(1), 3)
+    draws = episode_draws(cfg, grid, "d", 3)
+    assert list(draws["episode"]) == [0, 1, 2]
+    for k, record in enumerate(records):
+        assert {key: draws.loc[k, key] for key in RECORD_KEYS} == {
+            key: record.final_info["domain"][key] for key in RECORD_KEYS}
+    assert (draws["drift_dx"] ** 2 + draws["drift_dy"] ** 2).between(0.01, 0.04).all()
+    other = episode_draws(cfg, grid, "a", 3)
+    assert not other["offset_x"].equals(draws["offset_x"]) and (other["drift_step"] == -1).all()
+    with pytest.raises(KeyError, match="'x' is not in the grid; allowed: a, d"):
+        episode_draws(cfg, grid, "x", 1)

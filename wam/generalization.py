@@ -28,7 +28,8 @@ from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs, make_vec_env
 from wam.agents.rollout import EpisodeRecord, run_episodes
-from wam.envs.domain import Domain, from_dict
+from wam.envs.domain import RECORD_KEYS, Domain, from_dict
+from wam.envs.holding import HoldingEnv
 from wam.reach import condition_env, fixed_offset, scripted_linking
 from wam.sim.humanoid import make_params
 from wam.sim.motion import MotionParams
@@ -79,6 +80,43 @@ def condition_kwargs(cfg: DictConfig, condition: Condition) -> dict[str, Any]:
                       noise_sigma=0.0, domain=condition.domain)
 
 
+def condition_seed(index: int) -> int:
+    """The reset seed of episode 0 of the grid's ``index``-th condition (episode ``k``: + k)."""
+    return GRID_SEED + 10_000 * index
+
+
+def episode_draws(cfg: DictConfig, grid: dict[str, Condition], name: str,
+                  episodes: int) -> pd.DataFrame:
+    """What the domain drew for each protocol episode of condition ``name`` (placement offset,
+    drift, waves, tilt: ``wam.envs.domain.RECORD_KEYS``), replayed from the episodes' reset seeds
+    without stepping. The draw happens at reset, before any action, so these are the values the
+    protocol's closed-loop and control episodes had; they say *where* a condition's episodes
+    fail (e.g. how far a drift carried the person) without re-running them.
+
+    Args:
+        cfg: the run's config (its env settings, as the protocol used them).
+        grid: the grid the run was evaluated on (its order fixes the seeds).
+        name: a condition of ``grid``.
+        episodes: how many episodes (the first ones).
+
+    Returns:
+        Rows ``episode`` and the record's keys, one per episode.
+
+    Raises:
+        KeyError: ``name`` is not a condition of ``grid``.
+    """
+    if name not in grid:
+        raise KeyError(f"condition {name!r} is not in the grid; allowed: {', '.join(grid)}")
+    seed = condition_seed(list(grid).index(name))
+    env = HoldingEnv(**condition_kwargs(cfg, grid[name]))
+    try:
+        rows = [{"episode": k, **{key: env.reset(seed=seed + k)[1]["domain"][key]
+                                  for key in RECORD_KEYS}} for k in range(episodes)]
+    finally:
+        env.close()
+    return pd.DataFrame(rows, columns=["episode", *RECORD_KEYS])
+
+
 def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, seed: int, n: int,
               feed: str = "closed",
               replay: list[list[dict[str, np.ndarray]]] | None = None) -> list[EpisodeRecord]:
@@ -97,7 +135,7 @@ def generalization_protocol(cfg: DictConfig, model: RecurrentPPO,
     rows: list[dict[str, Any]] = []
     for c, condition in enumerate(grid.values()):
         kwargs = condition_kwargs(cfg, condition)
-        seed = GRID_SEED + 10_000 * c
+        seed = condition_seed(c)
         closed = _episodes(model, kwargs, n_envs, seed, episodes)
         runs = {"closed": closed}
         if controls and control_episodes > 0:

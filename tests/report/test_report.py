@@ -804,6 +804,10 @@ def test_calibration_section_shows_both_scenarios() -> None:
         "stages": {"train wide": 600.0}, "wall_s": 5400.0, "jobs": 2, "note": "n"}}))
     assert "| train wide | 600.0 |" in timed
     assert "Chain wall time 90.0 min with 2 processes at a time" in timed
+    assert "within the 150-minute target" in timed
+    slow = "\n".join(_stage_sections({"reproduction": {
+        "stages": {"train wide": 600.0}, "wall_s": 9060.0, "jobs": 2, "note": "n"}}))
+    assert "Chain wall time 151.0 min" in slow and "over the 150-minute target" in slow
     old = "\n".join(_stage_sections({"reproduction": {"stages": {"x": 1.0}, "note": "n"}}))
     assert "| x | 1.0 |" in old and "Chain wall time" not in old
 

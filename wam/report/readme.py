@@ -395,9 +395,12 @@ def _reproduction(ctx: Context) -> list[str]:
                   *[f"| {k} | {fmt.num(v, 1)} |" for k, v in reproduction["stages"].items()],
                   ""]
         if "wall_s" in reproduction:
-            lines += [f"Chain wall time {fmt.num(reproduction['wall_s'] / 60, 1)} min with "
+            wall_min = reproduction["wall_s"] / 60
+            verdict = "within" if wall_min <= cost.TARGET_MIN else "over"
+            lines += [f"Chain wall time {fmt.num(wall_min, 1)} min with "
                       f"{reproduction.get('jobs', 1)} processes at a time (a stage's time above "
-                      "is summed over its processes).", ""]
+                      "is summed over its processes; the report stage and the install are not "
+                      f"in it): {verdict} the {fmt.num(cost.TARGET_MIN, 0)}-minute target.", ""]
     return [*lines, *compute]
 
 

@@ -1,0 +1,86 @@
+"""``tools/placement_edges.py``: success by the final placement, from a run's grid episodes."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+from types import ModuleType
+
+import pandas as pd
+import pytest
+from omegaconf import OmegaConf
+
+from wam.config import Config
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def tool() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("placement_edges",
+                                                  REPO / "tools" / "placement_edges.py")
+    assert spec and spec.loader
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_banded_pools_by_offset_plus_drift(tool: ModuleType) -> None:
+    frame = pd.DataFrame({"offset_x": [0.0, 0.2, 0.2, -0.3], "drift_dx": [0.0, 0.1, -0.15, 0.0],
+                          "success": [1, 0, 1, 0]})
+    out = tool.banded(frame)
+    assert out.loc[pd.Interval(-0.1, 0.1), "episodes"] == 2   # 0.0 and 0.2 - 0.15
+    assert out.loc[pd.Interval(-0.1, 0.1), "success"] == 100.0
+    assert out.loc[pd.Interval(0.25, 1.0), "episodes"] == 1   # 0.2 + 0.1: carried away
+    assert out.loc[pd.Interval(0.25, 1.0), "success"] == 0.0
+    assert out.loc[pd.Interval(-1.0, -0.25), "episodes"] == 1
+    assert out["episodes"].sum() == 4
+
+
+def _run(folder: Path, obs: str) -> Path:
+    cfg = OmegaConf.structured(Config)
+    cfg.obs.name = obs
+    folder.mkdir(parents=True)
+    (folder / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
+    (folder / "summary.json").write_text("{}")
+    pd.DataFrame({"episode": [1, 2, 3], "offset_x": [0.3, 0.0, 0.3], "drift_dx": [0.0] * 3,
+                  "success": [1, 1, 0]}).to_csv(folder / "episodes.csv", index=False)
+    (folder / "eval").mkdir()
+    pd.DataFrame({"condition": "e_drift", "kind": "extrapolation", "feed": "closed",
+                  "episode": range(4), "final_linking": 2.0, "success": [1, 0, 1, 1]}).to_csv(
+        folder / "eval" / "generalization.csv", index=False)
+    return folder
+
+
+def test_main_joins_the_replayed_draws(tool: ModuleType, tmp_path: Path,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    _run(tmp_path / "a" / "seed=0", "wl")
+    _run(tmp_path / "b" / "seed=0", "pos")  # another mode: not counted
+    assert tool.main([str(tmp_path), "--conditions", "e_drift"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("1 runs (wl)")
+    rows = [line for line in out.splitlines() if line.startswith("| (")]
+    assert len(rows) == len(tool.BANDS) - 1
+    counts = [int(cell.split("(")[-1].rstrip(") ")) for row in rows
+              for cell in [row.split("|")[2]] if "(" in cell]
+    assert sum(counts) == 4                         # the four e_drift episodes
+    training = {row.split("|")[1].strip(): row.split("|")[3].strip() for row in rows}
+    assert training["(0.25, 1.0]"] == "0 (1)"      # the last third: episode 3 only, at 0.3 m
+    assert training["(-0.1, 0.1]"] == "–"
+
+
+def test_main_refuses_unknown_conditions_and_empty_roots(
+        tool: ModuleType, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert tool.main([str(tmp_path), "--conditions", "e_nowhere"]) == 2
+    assert "--conditions e_nowhere: not in default.yaml; allowed: i_body" in capsys.readouterr().err
+    assert tool.main([str(tmp_path)]) == 2
+    assert "no complete wl run with eval/generalization.csv" in capsys.readouterr().err
+
+
+def test_reach_along_x_searches_from_the_scripted_hold(tool: ModuleType) -> None:
+    out = tool.reach_along_x([0.0, 0.45], maxiter=2)
+    assert list(out["x"]) == [0.0, 0.45]
+    centre, far = out.iloc[0], out.iloc[1]
+    assert centre["scripted"] > 1.5 and centre["searched"] > 1.5   # the paper's hold passes
+    assert far["searched"] < 1.5          # 45 cm farther: out of reach
+    assert (out["penetration_mm"] >= 0).all()

@@ -1,0 +1,138 @@
+"""Where the grid's episodes fail: success by where the person ends up (docs/generalization.md).
+
+    python tools/placement_edges.py reports/runs/wide --obs wl     # the drift conditions
+    python tools/placement_edges.py reports/runs/wide --obs wl --conditions e_drift e_far
+    python tools/placement_edges.py --reach -0.3 0.25 0.3     # is there a hold at x = ... m?
+
+For every complete run below the folder that has ``eval/generalization.csv`` and the given
+observation mode: the closed-loop episodes of each condition joined with what the domain drew
+for them (``wam.generalization.episode_draws``, replayed from the episodes' reset seeds), binned
+by the person's final placement along x (the placement offset plus the drift; + is away from
+the robot), success pooled over the runs' episodes. Beside them the same bins over the runs' own
+training episodes (``episodes.csv``, the last third: the stochastic policy late in training,
+every draw of the training domain). The runs must have been evaluated on
+``conf/generalization/default.yaml`` (its order fixes the seeds).
+
+``--reach X ...``: at placement offsets ``(X, 0)`` of the paper's test body, still, the
+scripted hold's physical Γ and the best mirrored pose a search finds (``wam.reach``, as
+``wam.calibrate`` runs it on the grid): whether *any* hold exists where a drift leaves the
+person. About 20 s per offset.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+from omegaconf import OmegaConf
+
+from wam.config import load_run_config
+from wam.envs.domain import Domain
+from wam.generalization import GRID_SEED, episode_draws, load_grid
+
+ROOT = Path(__file__).resolve().parents[1]
+GRID = ROOT / "conf" / "generalization" / "default.yaml"
+BANDS = (-1.0, -0.25, -0.20, -0.15, -0.10, 0.10, 0.15, 0.20, 0.25, 1.0)
+"""Edges of the final-x bands, m (the paper's square is ±0.20 m, `wide`'s ±0.25 m)."""
+
+
+def final_x(frame: pd.DataFrame) -> pd.Series:
+    """The person's placement along x after the drift (m): offset plus the drift's x part."""
+    return frame["offset_x"] + frame["drift_dx"]
+
+
+def banded(frame: pd.DataFrame) -> pd.DataFrame:
+    """Success (%) and episodes per final-x band of ``frame`` (columns ``offset_x``,
+    ``drift_dx``, ``success``)."""
+    bands = pd.cut(final_x(frame), list(BANDS))
+    out = frame.groupby(bands, observed=False)["success"].agg(["mean", "count"])
+    return out.assign(mean=100.0 * out["mean"]).rename(columns={"mean": "success",
+                                                                "count": "episodes"})
+
+
+def runs_with_grid(root: Path, obs: str) -> list[Path]:
+    """Complete runs below ``root`` of observation mode ``obs`` with a grid evaluation."""
+    out = []
+    for csv in sorted(root.rglob("eval/generalization.csv")):
+        run = csv.parent.parent
+        if (run / "summary.json").exists() and load_run_config(run / "config.yaml").obs.name == obs:
+            out.append(run)
+    return out
+
+
+def reach_along_x(offsets: list[float], maxiter: int | None = None) -> pd.DataFrame:
+    """Per offset ``(x, 0)`` (m): the scripted hold's physical Γ and the searched pose's
+    kinematic Γ and penetration on the paper's still test body (``wam.reach``; ``maxiter``:
+    its generations, default ``wam.reach.MAXITER`` as the calibration)."""
+    from wam.reach import MAXITER, best_hold, condition_env, scripted_linking
+
+    rows = []
+    for x in offsets:
+        env = condition_env(Domain(offset=(x, 0.0)))
+        scripted = scripted_linking(env, [x, 0.0], GRID_SEED)
+        env.reset(seed=GRID_SEED, options={"offset": [x, 0.0]})
+        found = best_hold(env, maxiter=maxiter or MAXITER)
+        env.close()
+        rows.append({"x": x, "scripted": scripted, "searched": found.linking,
+                     "penetration_mm": 1000.0 * found.penetration})
+    return pd.DataFrame(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("root", type=Path, nargs="?")
+    parser.add_argument("--obs", default="wl")
+    parser.add_argument("--conditions", nargs="*", default=None,
+                        help="grid conditions (default: those with a drift)")
+    parser.add_argument("--reach", nargs="+", type=float, default=None, metavar="X",
+                        help="search for a hold at these offsets along x (m) instead")
+    args = parser.parse_args(argv)
+    if args.reach is not None:
+        print("| x (m) | scripted Γ | searched Γ | penetration (mm) |\n|---|---|---|---|")
+        for r in reach_along_x(args.reach).itertuples():
+            print(f"| {r.x:+.2f} | {r.scripted:.2f} | {r.searched:.2f} | "
+                  f"{r.penetration_mm:.1f} |")
+        return 0
+    if args.root is None:
+        parser.error("give a runs folder, or --reach X ...")
+    grid = load_grid(OmegaConf.load(GRID).conditions)
+    names = args.conditions or [n for n, c in grid.items() if c.domain.drift_prob > 0.0]
+    unknown = [n for n in names if n not in grid]
+    if unknown:
+        print(f"--conditions {' '.join(unknown)}: not in {GRID.name}; allowed: "
+              f"{', '.join(grid)}", file=sys.stderr)
+        return 2
+    runs = runs_with_grid(args.root, args.obs)
+    if not runs:
+        print(f"no complete {args.obs} run with eval/generalization.csv below {args.root}",
+              file=sys.stderr)
+        return 2
+    columns: dict[str, pd.DataFrame] = {}
+    for name in names:
+        frames = []
+        for run in runs:
+            rows = pd.read_csv(run / "eval" / "generalization.csv")
+            closed = rows[(rows["condition"] == name) & (rows["feed"] == "closed")]
+            draws = episode_draws(load_run_config(run / "config.yaml"), grid, name, len(closed))
+            frames.append(closed.merge(draws, on="episode", validate="one_to_one"))
+        columns[name] = banded(pd.concat(frames))
+    training = []
+    for run in runs:
+        episodes = pd.read_csv(run / "episodes.csv")
+        training.append(episodes[episodes["episode"] > 2 * episodes["episode"].max() / 3])
+    columns["training (last third)"] = banded(pd.concat(training))
+    print(f"{len(runs)} runs ({args.obs}) below {args.root}; success % (episodes) by the final "
+          "placement along x, m (+: away from the robot)\n")
+    print("| final x (m) | " + " | ".join(columns) + " |")
+    print("|---|" + "---|" * len(columns))
+    for band in columns[names[0]].index:
+        cells = [f"{t.loc[band, 'success']:.0f} ({t.loc[band, 'episodes']})"
+                 if t.loc[band, "episodes"] else "–" for t in columns.values()]
+        print(f"| {band} | " + " | ".join(cells) + " |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
