@@ -37,14 +37,16 @@ def test_banded_pools_by_offset_plus_drift(tool: ModuleType) -> None:
     assert out["episodes"].sum() == 4
 
 
-def _run(folder: Path, obs: str) -> Path:
+def _run(folder: Path, obs: str, draws: bool = True) -> Path:
     cfg = OmegaConf.structured(Config)
     cfg.obs.name = obs
     folder.mkdir(parents=True)
     (folder / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
     (folder / "summary.json").write_text("{}")
-    pd.DataFrame({"episode": [1, 2, 3], "offset_x": [0.3, 0.0, 0.3], "drift_dx": [0.0] * 3,
-                  "success": [1, 1, 0]}).to_csv(folder / "episodes.csv", index=False)
+    episodes = pd.DataFrame({"episode": [1, 2, 3], "offset_x": [0.3, 0.0, 0.3],
+                             "drift_dx": [0.0] * 3, "success": [1, 1, 0]})
+    episodes[[*(["offset_x", "drift_dx"] if draws else []), "episode", "success"]].to_csv(
+        folder / "episodes.csv", index=False)
     (folder / "eval").mkdir()
     pd.DataFrame({"condition": "e_drift", "kind": "extrapolation", "feed": "closed",
                   "episode": range(4), "final_linking": 2.0, "success": [1, 0, 1, 1]}).to_csv(
@@ -67,6 +69,14 @@ def test_main_joins_the_replayed_draws(tool: ModuleType, tmp_path: Path,
     training = {row.split("|")[1].strip(): row.split("|")[3].strip() for row in rows}
     assert training["(0.25, 1.0]"] == "0 (1)"      # the last third: episode 3 only, at 0.3 m
     assert training["(-0.1, 0.1]"] == "–"
+
+
+def test_main_without_recorded_training_draws_shows_the_grid_only(
+        tool: ModuleType, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _run(tmp_path / "a" / "seed=0", "wl", draws=False)  # e.g. a run of the paper's domain
+    assert tool.main([str(tmp_path), "--conditions", "e_drift"]) == 0
+    out = capsys.readouterr().out
+    assert "| final x (m) | e_drift |\n" in out and "training" not in out
 
 
 def test_main_refuses_unknown_conditions_and_empty_roots(

@@ -10,7 +10,8 @@ for them (``wam.generalization.episode_draws``, replayed from the episodes' rese
 by the person's final placement along x (the placement offset plus the drift; + is away from
 the robot), success pooled over the runs' episodes. Beside them the same bins over the runs' own
 training episodes (``episodes.csv``, the last third: the stochastic policy late in training,
-every draw of the training domain). The runs must have been evaluated on
+every draw of the training domain; runs whose ``episodes.csv`` records no draws, as those of
+the paper's domain, have no such column). The runs must have been evaluated on
 ``conf/generalization/default.yaml`` (its order fixes the seeds).
 
 ``--reach X ...``: at placement offsets ``(X, 0)`` of the paper's test body, still, the
@@ -121,8 +122,10 @@ def main(argv: list[str] | None = None) -> int:
     training = []
     for run in runs:
         episodes = pd.read_csv(run / "episodes.csv")
-        training.append(episodes[episodes["episode"] > 2 * episodes["episode"].max() / 3])
-    columns["training (last third)"] = banded(pd.concat(training))
+        if {"offset_x", "drift_dx"} <= set(episodes.columns):  # runs of a recording domain
+            training.append(episodes[episodes["episode"] > 2 * episodes["episode"].max() / 3])
+    if training:
+        columns["training (last third)"] = banded(pd.concat(training))
     print(f"{len(runs)} runs ({args.obs}) below {args.root}; success % (episodes) by the final "
           "placement along x, m (+: away from the robot)\n")
     print("| final x (m) | " + " | ".join(columns) + " |")
