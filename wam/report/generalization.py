@@ -434,6 +434,9 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
             lines.append(f"| {name} | {t['value']:.1f}{where} | {t['target']} | "
                          f"{t['n_seeds']} | {'met' if t['met'] else 'missed'} |")
         lines += reach_sentences(res["grid"])
+        lines += ["", "- Where a condition's episodes fail, by the person's placement after the "
+                  "drift, and whether any hold exists there: `python tools/placement_edges.py "
+                  "reports/runs/wide` (`docs/extrapolation.md`)."]
     return [*lines, ""]
 
 
