@@ -16,13 +16,15 @@ nox.options.reuse_existing_virtualenvs = True
 nox.options.download_python = "never"
 
 TORCH = "torch==2.13.0"
+CONSTRAINED = ("-c", "constraints.txt")
 ENV = {"MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "PYTHONHASHSEED": "0"}
 
 
 def _install(session: nox.Session) -> None:
-    """Install CPU torch, then the project, its development tools and the slurm launcher."""
-    session.install(TORCH)
-    session.install("-e", ".[dev,slurm]")
+    """Install CPU torch, then the project, its development tools and the slurm launcher, at
+    the versions the published results were made with (``constraints.txt``)."""
+    session.install(TORCH, *CONSTRAINED)
+    session.install("-e", ".[dev,slurm]", *CONSTRAINED)
 
 
 @nox.session

@@ -136,6 +136,7 @@ def test_tiny_run_summary(tiny_run: TinyRun) -> None:
     assert isinstance(summary["git_commit"], str) and summary["git_commit"]
     assert isinstance(summary["machine"], str) and summary["machine"]
     assert {"wam", "torch", "mujoco", "stable-baselines3"} <= set(summary["versions"])
+    assert summary["resumed_at_episodes"] == []  # trained in one go
     assert summary["wall_time_s"] > 0
     assert math.isfinite(summary["final_linking_mean"])
     assert summary["command"].startswith("python -m wam.run ")
@@ -279,7 +280,10 @@ def test_rerun_after_a_signal_completes_the_run(resumed: dict[str, Any]) -> None
     assert evals == list(range(0, RESUME_EPISODES, 16))
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["episodes"] == RESUME_EPISODES
-    assert json.loads((run_dir / "checkpoints" / "state.json").read_text())["episodes"] == 96
+    # a resumed run is not the uninterrupted one (fresh env seeds at the resume): it says so
+    assert summary["resumed_at_episodes"] == [resumed["stopped"]["episodes"]]
+    state = json.loads((run_dir / "checkpoints" / "state.json").read_text())
+    assert state["episodes"] == 96 and state["resumed_at"] == summary["resumed_at_episodes"]
 
 
 @pytest.mark.slow

@@ -50,6 +50,11 @@ def test_start_installs_what_the_nox_sessions_install(start: ModuleType) -> None
     noxfile = (REPO / "noxfile.py").read_text()
     assert re.search(r'TORCH = "([^"]+)"', noxfile).group(1) == start.TORCH
     assert f'".[{start.EXTRAS}]"' in noxfile
+    # both constrain to the published results' versions, torch and the project alike
+    assert start.CONSTRAINTS == REPO / "constraints.txt"
+    assert 'CONSTRAINED = ("-c", "constraints.txt")' in noxfile
+    assert "session.install(TORCH, *CONSTRAINED)" in noxfile
+    assert f'session.install("-e", ".[{start.EXTRAS}]", *CONSTRAINED)' in noxfile
 
 
 def test_setup_is_skipped_when_the_stamp_matches(start: ModuleType, tmp_path: Path,
@@ -66,4 +71,17 @@ def test_setup_is_skipped_when_the_stamp_matches(start: ModuleType, tmp_path: Pa
     (venv / ".wam-setup").write_text("torch==0 [x] old\n")
     start.setup()
     assert [c[-1] for c in calls] == [start.TORCH, f".[{start.EXTRAS}]"]
+    assert all(["-c", str(start.CONSTRAINTS)] == c[c.index("-c"):c.index("-c") + 2]
+               for c in calls)
     assert (venv / ".wam-setup").read_text().strip() == start.setup_key()
+
+
+def test_setup_key_follows_the_constraints(start: ModuleType, tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    """A venv installed under other pins is reinstalled: the key hashes constraints.txt."""
+    pins = tmp_path / "constraints.txt"
+    pins.write_text("mujoco==4.0.1\n")
+    monkeypatch.setattr(start, "CONSTRAINTS", pins)
+    before = start.setup_key()
+    pins.write_text("mujoco==4.2.0\n")
+    assert start.setup_key() != before

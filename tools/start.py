@@ -5,8 +5,10 @@
 
 Needs only Python >= 3.11 (standard library). Setting up creates ``.venv`` in the checkout,
 installs the CPU build of torch first (``TORCH``: a bare ``torch`` requirement pulls a
-multi-GB CUDA build) and then the project with its ``EXTRAS``; it is skipped when ``.venv``
-already holds an install of the same ``pyproject.toml`` (a stamp file records its hash).
+multi-GB CUDA build) and then the project with its ``EXTRAS``, both constrained to the versions
+of ``constraints.txt`` (those the published results were made with); it is skipped when
+``.venv`` already holds an install of the same ``pyproject.toml`` and ``constraints.txt`` (a
+stamp file records their hash).
 ``tests`` runs the noxfile's ``tests`` session in that venv (``nox --no-venv --no-install``:
 the same pytest command and environment as CI's ``python3 -m nox -s tests``, without
 building a second venv). ``MUJOCO_GL`` defaults to ``egl`` (offscreen rendering).
@@ -26,6 +28,8 @@ ROOT = Path(__file__).resolve().parents[1]
 VENV = ROOT / ".venv"
 TORCH = "torch==2.13.0"
 EXTRAS = "dev,slurm"
+CONSTRAINTS = ROOT / "constraints.txt"
+"""The versions the published results were made with (every install is constrained to them)."""
 STAMP = VENV / ".wam-setup"
 
 
@@ -35,8 +39,10 @@ def venv_python() -> Path:
 
 
 def setup_key() -> str:
-    """What an install depends on: the torch pin, the extras and ``pyproject.toml``."""
-    digest = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
+    """What an install depends on: the torch pin, the extras, ``pyproject.toml`` and
+    ``constraints.txt``."""
+    digest = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()
+                            + CONSTRAINTS.read_bytes()).hexdigest()
     return f"{TORCH} [{EXTRAS}] {digest}"
 
 
@@ -50,7 +56,8 @@ def setup() -> Path:
     if not python.exists():
         print(f"start: creating {VENV}", flush=True)
         venv.EnvBuilder(with_pip=True).create(VENV)
-    pip = [str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
+    pip = [str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
+           "-c", str(CONSTRAINTS)]
     print(f"start: installing {TORCH} (CPU), then wam[{EXTRAS}]", flush=True)
     subprocess.run([*pip, TORCH], check=True)
     subprocess.run([*pip, "-e", f".[{EXTRAS}]"], check=True, cwd=ROOT)

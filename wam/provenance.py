@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import re
 import subprocess
 from importlib import metadata
 from pathlib import Path
@@ -13,6 +14,47 @@ from typing import Any
 
 PACKAGES = ("wam", "numpy", "scipy", "mujoco", "gymnasium", "stable-baselines3", "sb3-contrib",
             "torch", "hydra-core", "pandas", "matplotlib")
+CONSTRAINTS = Path(__file__).resolve().parent.parent / "constraints.txt"
+"""The pinned versions of a checkout (``pip install -c constraints.txt``; not in a wheel)."""
+
+
+def _normalised(name: str) -> str:
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def pinned_versions(path: Path = CONSTRAINTS) -> dict[str, str]:
+    """Package (normalised name) → version of every ``name==version`` line of a pip
+    constraints file; ``{}`` when there is no such file.
+
+    Raises:
+        ValueError: a line that is not ``name==version`` (naming it and its number).
+    """
+    if not path.is_file():
+        return {}
+    out = {}
+    for number, line in enumerate(path.read_text().splitlines(), 1):
+        line = line.split("#")[0].strip()
+        if not line:
+            continue
+        match = re.fullmatch(r"([A-Za-z0-9][A-Za-z0-9_.-]*)\s*==\s*([^\s;]+)", line)
+        if match is None:
+            raise ValueError(f"{path.name}:{number}: {line!r} is not allowed; allowed: "
+                             "name==version")
+        out[_normalised(match.group(1))] = match.group(2)
+    return out
+
+
+def off_pins(recorded: dict[str, str], pinned: dict[str, str]) -> dict[str, tuple[str, str]]:
+    """The packages of ``PACKAGES`` (``wam`` aside) that a run's recorded ``versions`` do not
+    have at the pinned version (a local label such as torch's ``+cpu`` aside; an unpinned
+    package is not compared): name → (recorded, or ``not recorded``, and the pin)."""
+    out = {}
+    for name in PACKAGES[1:]:
+        pin = pinned.get(_normalised(name))
+        version = str(recorded.get(name, "not recorded"))
+        if pin is not None and version.split("+")[0] != pin:
+            out[name] = (version, pin)
+    return out
 
 
 def git_commit() -> str:

@@ -144,6 +144,10 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
         start_clean(run_dir)
     done = resume[1]["episodes"] if resume else 0
     wall_offset = resume[1]["wall_time"] if resume else 0.0
+    # A resumed run goes on deterministically, but its envs are seeded afresh at ``done`` and
+    # its sampling restarts, so it is not the run an uninterrupted training gives: the summary
+    # records where it was resumed.
+    resumed_at = [*resume[1].get("resumed_at", []), done] if resume else []
     seed = int(cfg.seed)
     torch.set_num_threads(int(cfg.train.torch_threads))
     venv = make_vec_env(kwargs, cfg.algo.n_envs, seed * 100_003 + done, cfg.algo.vec_env)
@@ -171,7 +175,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
     monitor = TrainingMonitor(
         run_dir, cfg.train.episodes, done, cfg.train.checkpoint_every, cfg.train.eval_every,
         online_eval if cfg.train.eval_episodes > 0 else None, wall_offset, stop,
-        cfg.train.progress, curriculum)
+        cfg.train.progress, curriculum, resumed_at)
     remaining = (cfg.train.episodes - done) * cfg.env.max_steps
     try:
         if remaining > 0:
@@ -208,6 +212,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
         "eval_wall_time_s": round(time.perf_counter() - t0, 2),
         "command": " ".join(["python -m wam.run", *sys.argv[1:]]),
         "git_commit": git_commit(), "machine": machine(), "versions": versions(),
+        "resumed_at_episodes": resumed_at,
     }
     atomic_write_json(summary_path, summary)
     print(f"done: {run_dir}  success {summary['success_rate']:.0%} over {len(records)} "

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import time
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
@@ -85,3 +87,26 @@ def test_without_a_curriculum_the_envs_are_left_alone(tmp_path: Path) -> None:
 def test_episodes_csv_gets_a_difficulty_column_with_a_curriculum_only() -> None:
     assert episode_fields() == EPISODE_FIELDS and "difficulty" not in EPISODE_FIELDS
     assert episode_fields(True) == [*EPISODE_FIELDS, "difficulty"]
+
+
+def test_checkpoints_keep_the_episodes_the_run_was_resumed_at(tmp_path: Path) -> None:
+    from wam.agents.callbacks import save_checkpoint
+
+    class Model:
+        num_timesteps = 320
+
+        def save(self, path: Path) -> None:
+            Path(path).write_bytes(b"weights")
+
+    save_checkpoint(Model(), tmp_path, 32, 1.5)
+    state = json.loads((tmp_path / "state.json").read_text())
+    assert state == {"episodes": 32, "timesteps": 320, "wall_time": 1.5,
+                     "checkpoint": "episode_000032.zip", "resumed_at": []}
+    m = TrainingMonitor(tmp_path, 200, 48, 16, 10, None, 0.0, lambda: False, False, 0.0,
+                        [16, 48])
+    m.model = Model()  # type: ignore[assignment]
+    m.t0 = time.perf_counter()  # set when training starts
+    m.rollout_start_episodes = 64
+    m.checkpoint()
+    state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
+    assert state["episodes"] == 64 and state["resumed_at"] == [16, 48]

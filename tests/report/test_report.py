@@ -847,3 +847,33 @@ def test_episode_videos_inside_the_report_are_linked_not_copied(tmp_path: Path, 
     assert not list(out.glob("video_*.gif"))
     link = "runs/ablation/upright-standard-wl-sigma0.0/seed=0/eval/videos/stout.gif"
     assert f"![stout]({link})" in (out / "README.md").read_text()
+
+
+def test_runs_table_shows_versions_off_the_pins_and_resumes(tmp_path: Path) -> None:
+    """Each run says whether it was made with the pinned versions (else which differ) and
+    where it was resumed; the sentence counts the runs made with the pins."""
+    from wam.report.collect import collect
+    from wam.report.markdown import runs_table, versions_sentence
+
+    pinned = {"mujoco": "4.2.0", "numpy": "2.4.6"}
+    made = {"a": ({"mujoco": "4.2.0", "numpy": "2.4.6"}, []),
+            "b": ({"mujoco": "4.0.1", "numpy": "2.4.6"}, [16]),
+            "c": ({"mujoco": "4.0.1", "numpy": "2.4.6"}, [])}
+    for name, (recorded, resumed) in made.items():
+        _write_run(tmp_path / name / "upright-standard-wl-sigma0.0" / "seed=0", "wl", 0)
+        path = tmp_path / name / "upright-standard-wl-sigma0.0" / "seed=0" / "summary.json"
+        summary = json.loads(path.read_text())
+        summary.update(versions=recorded, resumed_at_episodes=resumed)
+        path.write_text(json.dumps(summary))
+    collection = collect(tmp_path)
+    table = "\n".join(runs_table(collection, pinned))
+    assert "| Versions |" in table
+    rows = {line.split("`")[1].split("/")[0]: line for line in table.splitlines()[2:]}
+    assert rows["a"].endswith("| pinned |") and "resumed" not in rows["a"]
+    assert "| complete, resumed at episode 16 |" in rows["b"]
+    assert rows["b"].endswith("| mujoco 4.0.1 |") and rows["c"].endswith("| mujoco 4.0.1 |")
+    text = "\n".join(versions_sentence(collection, pinned))
+    assert text.startswith("Versions: 1 of 3 complete runs were made with the versions pinned")
+    assert "The others were made with mujoco 4.0.1 in 2." in text
+    assert versions_sentence(collection, {}) == []
+    assert "| n/a |" in "\n".join(runs_table(collection, {}))

@@ -13,7 +13,7 @@ from __future__ import annotations
 import csv
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -24,14 +24,18 @@ from wam.agents.logs import EVAL_FIELDS, episode_fields
 from wam.files import atomic_path, atomic_write_json
 
 
-def save_checkpoint(model: object, ckpt_dir: Path, episodes: int, wall_time: float) -> Path:
-    """Write ``episode_<N>.zip`` and ``state.json`` atomically; return the zip path."""
+def save_checkpoint(model: object, ckpt_dir: Path, episodes: int, wall_time: float,
+                    resumed_at: Sequence[int] = ()) -> Path:
+    """Write ``episode_<N>.zip`` and ``state.json`` atomically; return the zip path.
+    ``resumed_at``: the episodes at which the run was resumed so far (kept in ``state.json``,
+    so that a later resume and the summary know them)."""
     ckpt_dir.mkdir(parents=True, exist_ok=True)
     path = ckpt_dir / f"episode_{episodes:06d}.zip"
     with atomic_path(path) as tmp:
         model.save(tmp)  # type: ignore[attr-defined]
     state = {"episodes": episodes, "timesteps": int(model.num_timesteps),  # type: ignore[attr-defined]
-             "wall_time": wall_time, "checkpoint": path.name}
+             "wall_time": wall_time, "checkpoint": path.name,
+             "resumed_at": [int(e) for e in resumed_at]}
     atomic_write_json(ckpt_dir / "state.json", state)
     return path
 
@@ -67,14 +71,17 @@ class TrainingMonitor(BaseCallback):
         should_stop: polled every step; True stops training after a checkpoint.
         progress: show a progress bar.
         curriculum: ``domain.curriculum`` (0: none; the envs' difficulty is left alone).
+        resumed_at: the episodes at which the run was resumed, this start included (written
+            into every checkpoint's ``state.json``).
     """
 
     def __init__(self, run_dir: Path, total_episodes: int, start_episode: int,
                  checkpoint_every: int, eval_every: int,
                  online_eval: Callable[[], tuple[float, float, int]] | None,
                  wall_offset: float, should_stop: Callable[[], bool], progress: bool,
-                 curriculum: float = 0.0) -> None:
+                 curriculum: float = 0.0, resumed_at: Sequence[int] = ()) -> None:
         super().__init__()
+        self.resumed_at = list(resumed_at)
         self.run_dir = run_dir
         self.total_episodes = total_episodes
         self.episodes = start_episode
@@ -177,7 +184,7 @@ class TrainingMonitor(BaseCallback):
         steps are dropped and redone after a resume)."""
         self.model.num_timesteps = self.rollout_start_timesteps
         return save_checkpoint(self.model, self.run_dir / "checkpoints",
-                               self.rollout_start_episodes, self.wall_time())
+                               self.rollout_start_episodes, self.wall_time(), self.resumed_at)
 
     def _on_training_end(self) -> None:
         self.bar.close()

@@ -55,6 +55,8 @@ RUNS_COLUMNS = [
     "eval_machine",
     "eval_wall_time_s",
     "eval_calls",
+    "versions",
+    "resumed_at",
 ]
 SUCCESS_COLUMNS = ["condition", "batch", "episode", "final_linking", "success"]
 NOISE_COLUMNS = ["sigma", "episode", "step", "linking"]
@@ -215,6 +217,10 @@ def _read_run(
     row["episodes_total"] = _float(summary.get("episodes"))
     for key in ("timesteps", "success_rate", "final_linking_mean", "wall_time_s"):
         row[key] = _float(summary.get(key))
+    if isinstance(summary.get("versions"), dict):
+        row["versions"] = summary["versions"]
+    if isinstance(summary.get("resumed_at_episodes"), list):
+        row["resumed_at"] = [int(e) for e in summary["resumed_at_episodes"]]
 
     frames: dict[str, pd.DataFrame] = {}
     try:

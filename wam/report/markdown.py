@@ -13,6 +13,7 @@ from typing import Any
 import pandas as pd
 
 from wam.calibrate import POLICIES
+from wam.provenance import off_pins
 
 from . import fmt
 from .collect import Collection
@@ -89,18 +90,56 @@ def calibration_table(res: Mapping[str, Any]) -> list[str]:
     return lines
 
 
-def runs_table(collection: Collection) -> list[str]:
-    """Markdown rows of every run folder: status, commit, machine, wall times."""
+def _versions_cell(recorded: Any, pinned: dict[str, str]) -> str:
+    """``pinned``, or the packages a run was made with at other versions than the pins."""
+    if not isinstance(recorded, dict) or not pinned:
+        return "n/a"
+    off = off_pins(recorded, pinned)
+    return ", ".join(f"{k} {v}" for k, (v, _) in off.items()) if off else "pinned"
+
+
+def runs_table(collection: Collection, pinned: dict[str, str]) -> list[str]:
+    """Markdown rows of every run folder: status (and the episodes it was resumed at: a resumed
+    run differs from an uninterrupted one), commit, machine, wall times, and whether it was
+    made with the versions of ``pinned`` (``wam.provenance.pinned_versions``)."""
     lines = [
-        "| Run | Status | Commit | Machine | Train wall time (s) | Eval wall time (s) |",
-        "|---|---|---|---|---|---|",
+        "| Run | Status | Commit | Machine | Train wall time (s) | Eval wall time (s) | "
+        "Versions |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in collection.runs.itertuples():
+        resumed = r.resumed_at if isinstance(r.resumed_at, list) and r.resumed_at else []
+        status = r.status + (f", resumed at episode {', '.join(map(str, resumed))}"
+                             if resumed else "")
         lines.append(
-            f"| `{r.path}` | {r.status} | {fmt.text(r.git_commit)} | {fmt.text(r.machine)} "
-            f"| {fmt.num(r.wall_time_s, 1)} | {fmt.num(r.eval_wall_time_s, 1)} |"
+            f"| `{r.path}` | {status} | {fmt.text(r.git_commit)} | {fmt.text(r.machine)} "
+            f"| {fmt.num(r.wall_time_s, 1)} | {fmt.num(r.eval_wall_time_s, 1)} | "
+            f"{_versions_cell(r.versions, pinned)} |"
         )
     return lines
+
+
+def versions_sentence(collection: Collection, pinned: dict[str, str]) -> list[str]:
+    """How many complete runs were made with the pinned versions, and what the others differ
+    in (``[]`` without pins or without recorded versions)."""
+    runs = [v for v in collection.complete_runs["versions"] if isinstance(v, dict)]
+    if not pinned or not runs:
+        return []
+    offs = [off_pins(v, pinned) for v in runs]
+    exact = sum(not off for off in offs)
+    text = (f"Versions: {exact} of {len(runs)} complete runs were made with the versions "
+            "pinned in `constraints.txt` (what `tools/start.py`, the nox sessions and CI "
+            "install).")
+    counts: dict[str, int] = {}
+    for off in offs:
+        for name, (version, _) in off.items():
+            counts[f"{name} {version}"] = counts.get(f"{name} {version}", 0) + 1
+    if counts:
+        listed = ", ".join(f"{k} in {n}" for k, n in sorted(counts.items()))
+        text += (f" The others were made with {listed}. Run with the pins, training and "
+                 "evaluation give the same numbers as with those versions only statistically, "
+                 "not to the last digit (`docs/reproducibility.md`).")
+    return [text, ""]
 
 
 def eval_commands(collection: Collection) -> list[str]:

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from wam.provenance import pinned_versions
+
 from . import cost, fmt, generalization, groups, markdown, sentences, targets, videos, water
 from .collect import Collection, failed_runs
 from .paper import PaperReference
@@ -408,4 +410,6 @@ def _reproduction(ctx: Context) -> list[str]:
 def _runs(ctx: Context) -> list[str]:
     cmds = markdown.eval_commands(ctx.collection)
     lines = ["Evaluation commands:", "", *cmds, ""] if cmds else []
-    return [*lines, "Runs:", "", *markdown.runs_table(ctx.collection), ""]
+    pinned = pinned_versions()
+    return [*lines, *markdown.versions_sentence(ctx.collection, pinned), "Runs:", "",
+            *markdown.runs_table(ctx.collection, pinned), ""]
