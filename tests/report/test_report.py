@@ -874,6 +874,6 @@ def test_runs_table_shows_versions_off_the_pins_and_resumes(tmp_path: Path) -> N
     assert rows["b"].endswith("| mujoco 4.0.1 |") and rows["c"].endswith("| mujoco 4.0.1 |")
     text = "\n".join(versions_sentence(collection, pinned))
     assert text.startswith("Versions: 1 of 3 complete runs were made with the versions pinned")
-    assert "The others were made with mujoco 4.0.1 in 2." in text
+    assert "The others were made with mujoco 4.0.1 (2 runs)." in text
     assert versions_sentence(collection, {}) == []
     assert "| n/a |" in "\n".join(runs_table(collection, {}))

@@ -135,7 +135,7 @@ def versions_sentence(collection: Collection, pinned: dict[str, str]) -> list[st
         for name, (version, _) in off.items():
             counts[f"{name} {version}"] = counts.get(f"{name} {version}", 0) + 1
     if counts:
-        listed = ", ".join(f"{k} in {n}" for k, n in sorted(counts.items()))
+        listed = ", ".join(f"{k} ({n} runs)" for k, n in sorted(counts.items()))
         text += (f" The others were made with {listed}. Run with the pins, training and "
                  "evaluation give the same numbers as with those versions only statistically, "
                  "not to the last digit (`docs/reproducibility.md`).")
