@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import subprocess
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
+TOOLS = REPO_ROOT / "tools"
 
 # ``train=smoke`` (32 episodes) with the smallest useful PPO settings: 2 lock-step envs, one
 # 10-step episode per env per rollout, so 2 episodes per update.
@@ -28,6 +31,15 @@ TINY_RUN_PREFIX = "upright-standard-wl-sigma0.0-"
 """The readable part of the tiny run's config folder (the rest is the config's hash)."""
 
 Cli = Callable[..., subprocess.CompletedProcess]
+
+
+def load_tool(name: str) -> ModuleType:
+    """``tools/<name>.py`` imported as a module (the tools are scripts, not a package)."""
+    spec = importlib.util.spec_from_file_location(f"wam_tool_{name}", TOOLS / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def subprocess_env() -> dict[str, str]:

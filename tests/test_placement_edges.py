@@ -2,27 +2,20 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 from types import ModuleType
 
 import pandas as pd
 import pytest
+from conftest import load_tool
 from omegaconf import OmegaConf
 
 from wam.config import Config
 
-REPO = Path(__file__).resolve().parents[1]
-
 
 @pytest.fixture(scope="module")
 def tool() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("placement_edges",
-                                                  REPO / "tools" / "placement_edges.py")
-    assert spec and spec.loader
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_tool("placement_edges")
 
 
 def test_banded_pools_by_offset_plus_drift(tool: ModuleType) -> None:
