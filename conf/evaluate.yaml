@@ -7,6 +7,10 @@ batches: 5
 episodes: 100
 sigmas: [0.0, 0.1, 0.2, 0.3]
 n_envs: 8
+# how the n_envs envs run (the same numbers either way): subproc, one process each (a lone
+# evaluation uses both cores); dummy, all in this process (less CPU per episode: the chain's
+# choice when it runs evaluations side by side, wam.reproduce --jobs)
+vec_env: subproc
 
 defaults:
   - evaluate_schema

@@ -68,6 +68,7 @@ EVAL_CASES = [
     pytest.param("lr=0", ["lr=0", "not a known key"], marks=slow),
     pytest.param("sigmas=[nan]", ["sigmas=nan"], marks=slow),
     pytest.param("n_envs=0", ["n_envs=0", ">= 1"], marks=slow),
+    ("vec_env=threads", ["vec_env='threads'", "subproc, dummy"]),
     pytest.param("protocols=[dance]", ["protocols='dance'", "success"], marks=slow),
     pytest.param("hydra/launcher=nope", ["hydra/launcher=nope"], marks=slow),
 ]

@@ -218,7 +218,7 @@ def test_a_horizontal_run_is_scored_on_the_three_bodies(monkeypatch: pytest.Monk
 
     seen: dict[str, dict] = {}
 
-    def fake(cfg, model, conditions, batches, episodes, n_envs):  # noqa: ANN001
+    def fake(cfg, model, conditions, batches, episodes, n_envs, vec_env):  # noqa: ANN001
         seen.update(conditions)
         return ev.pd.DataFrame(columns=["condition", "batch", "episode", "final_linking",
                                         "success"])
@@ -228,6 +228,7 @@ def test_a_horizontal_run_is_scored_on_the_three_bodies(monkeypatch: pytest.Monk
     shutil.copytree(ev.resolve_policy("horizontal-paper-wl-seed2"), run)
     shutil.rmtree(run / "eval", ignore_errors=True)
     ev.evaluate_run(run, OmegaConf.create({"protocols": ["success"], "batches": 1,
-                                           "episodes": 1, "n_envs": 1}))
+                                           "episodes": 1, "n_envs": 1,
+                                           "vec_env": "dummy"}))
     assert list(seen) == ["horizontal", "horizontal-slim", "horizontal-stout"]
     assert seen["horizontal"] == {} and seen["horizontal-stout"] == {"body": "stout"}

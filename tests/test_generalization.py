@@ -84,9 +84,10 @@ class _ZeroPolicy:
 def test_episode_draws_are_the_protocol_episodes_draws() -> None:
     """The replayed draws are what the protocol's own episodes (subprocess envs, seeded in
     chunks) recorded at their end, condition by condition; another condition's differ."""
+    from wam.agents.factory import fresh_episodes
     from wam.config import Config, validate
     from wam.envs.domain import RECORD_KEYS
-    from wam.generalization import _episodes, condition_kwargs, condition_seed, episode_draws
+    from wam.generalization import condition_kwargs, condition_seed, episode_draws
 
     grid = load_grid({"a": {"kind": "interpolation"},
                       "d": {"kind": "extrapolation", "drift_prob": 1.0,
@@ -94,7 +95,8 @@ def test_episode_draws_are_the_protocol_episodes_draws() -> None:
     cfg = OmegaConf.structured(Config)
     cfg.env.max_steps = 2
     cfg = validate(cfg)
-    records = _episodes(_ZeroPolicy(), condition_kwargs(cfg, grid["d"]), 2, condition_seed(1), 3)
+    records = fresh_episodes(_ZeroPolicy(), condition_kwargs(cfg, grid["d"]), 2,
+                             condition_seed(1), 3)
     draws = episode_draws(cfg, grid, "d", 3)
     assert list(draws["episode"]) == [0, 1, 2]
     for k, record in enumerate(records):

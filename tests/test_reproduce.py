@@ -40,7 +40,8 @@ def _serial(calls: list[list[str]]) -> Callable[..., None]:
     return fake
 
 
-def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path) -> list[list[str]]:
+def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path,
+            jobs: int = 1) -> list[list[str]]:
     """The argument lists the chain would run, in order (nothing is run or published)."""
     _runs(tmp_path / "runs")
     calls: list[list[str]] = []
@@ -48,8 +49,22 @@ def _stages(monkeypatch: pytest.MonkeyPatch, preset: str, tmp_path: Path) -> lis
     monkeypatch.setattr(reproduce, "run_stages", _serial(calls))
     monkeypatch.setattr(reproduce, "publish", lambda runs, dest: None)
     monkeypatch.setattr(reproduce, "atomic_write_json", lambda path, data: None)
-    reproduce.chain(preset, tmp_path / "runs", tmp_path / "out")
+    reproduce.chain(preset, tmp_path / "runs", tmp_path / "out", jobs)
     return calls
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_side_by_side_processes_keep_their_envs_in_process(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path, jobs: int) -> None:
+    """With two or more jobs every training and evaluation runs its envs in its own process
+    (the same numbers, less CPU); one job leaves each its subprocess envs."""
+    stages = _stages(monkeypatch, "full", tmp_path, jobs)
+    trains = [a for a in stages if a[1] == "wam.run"]
+    evaluations = [a for a in stages if a[1] == "wam.evaluate"]
+    assert len(trains) > 30 and len(evaluations) > 30
+    side_by_side = jobs > 1
+    assert all(("algo.vec_env=dummy" in a) == side_by_side for a in trains)
+    assert all(("vec_env=dummy" in a) == side_by_side for a in evaluations)
 
 
 @pytest.mark.parametrize("preset", ["smoke", "full"])
@@ -251,5 +266,6 @@ def test_check_reevaluates_every_shipped_policy_and_compares(
     experiments = [w["experiment"] for w in reproduce.EVAL_RUNS]
     assert [Path(str(s.folder)).parts[-3] for s in seen] == experiments
     assert all(s.name == "evaluate" and s.args[:2] == ["-m", "wam.evaluate"] for s in seen)
+    assert all(s.args[-1] == "vec_env=dummy" for s in seen)
     out = capsys.readouterr().out
     assert ("FAILED" in out) == bool(drift) and "2 at a time" in out

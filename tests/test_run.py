@@ -157,10 +157,12 @@ def test_rerun_of_a_complete_run_skips_and_changes_nothing(cli: Cli, tiny_run: T
 @pytest.fixture(scope="module")
 def other_runs(train_run: Callable[..., TinyRun], tmp_path_factory: pytest.TempPathFactory,
                ) -> dict[str, TinyRun]:
-    """The tiny run again in another runs_root, and a short run with seed 1 (both at once)."""
+    """The tiny run again in another runs_root, again with its envs in subprocesses, and a
+    short run with seed 1 (two at a time)."""
     root = tmp_path_factory.mktemp("other_runs")
     jobs = {"same": (root / "same",), "seed1": (root / "seed1", "seed=1", "train.episodes=4",
-                                                "train.final_eval_episodes=1")}
+                                                "train.final_eval_episodes=1"),
+            "subproc": (root / "subproc", "algo.vec_env=subproc")}
     with ThreadPoolExecutor(max_workers=2) as pool:
         futures = {k: pool.submit(train_run, *args) for k, args in jobs.items()}
         return {k: f.result() for k, f in futures.items()}
@@ -177,6 +179,36 @@ def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
     s1, s2 = (json.loads((r.run_dir / "summary.json").read_text()) for r in (tiny_run, again))
     assert s1["success_rate"] == s2["success_rate"]
     assert s1["final_linking_mean"] == s2["final_linking_mean"]
+
+
+def test_env_layout_changes_no_number_and_not_the_identity(
+        tiny_run: TinyRun, other_runs: dict[str, TinyRun]) -> None:
+    """Envs in subprocesses (``algo.vec_env=subproc``) or in the training process (the tiny
+    run's ``dummy``): the same run folder, episodes, online evaluations, summary and weights."""
+    import io
+    import zipfile
+
+    import torch
+
+    sub = other_runs["subproc"]
+    assert sub.run_dir.relative_to(sub.runs_root) == tiny_run.run_dir.relative_to(
+        tiny_run.runs_root)
+    assert "vec_env: subproc" in (sub.run_dir / "config.yaml").read_text()
+    assert "vec_env: dummy" in (tiny_run.run_dir / "config.yaml").read_text()
+    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, sub))
+    columns = [c for c in EPISODE_FIELDS if c != "wall_time"]
+    pd.testing.assert_frame_equal(first[columns], second[columns], check_exact=True)
+    assert (tiny_run.run_dir / "online_eval.csv").read_bytes() == (
+        sub.run_dir / "online_eval.csv").read_bytes()
+    s1, s2 = (json.loads((r.run_dir / "summary.json").read_text()) for r in (tiny_run, sub))
+    assert (s1["success_rate"], s1["final_linking_mean"]) == (
+        s2["success_rate"], s2["final_linking_mean"])
+    weights = []
+    for run in (tiny_run, sub):
+        with zipfile.ZipFile(run.run_dir / "final_model.zip") as z:
+            weights.append(torch.load(io.BytesIO(z.read("policy.pth")), weights_only=True))
+    assert weights[0].keys() == weights[1].keys()
+    assert all(torch.equal(weights[0][k], weights[1][k]) for k in weights[0])
 
 
 def test_different_seed_gives_different_logs(tiny_run: TinyRun,

@@ -51,6 +51,7 @@ class EvalConf:
     episodes: int = 100
     sigmas: list[float] = field(default_factory=lambda: [0.0, 0.1, 0.2, 0.3])
     n_envs: int = 8
+    vec_env: str = "subproc"
     generalization: GeneralizationConf = field(default_factory=GeneralizationConf)
 
 
@@ -82,6 +83,10 @@ def validate_eval(ecfg: DictConfig) -> None:
     for key in ("batches", "episodes", "n_envs"):
         if ecfg[key] < 1:
             raise ValueError(f"{key}={ecfg[key]} is not allowed; allowed: an integer >= 1")
+    from wam.config import VEC_ENVS
+
+    if ecfg.vec_env not in VEC_ENVS:
+        raise ValueError(f"vec_env={ecfg.vec_env!r} is not known; allowed: {', '.join(VEC_ENVS)}")
     for s in ecfg.sigmas:
         if not 0.0 <= s <= 1.0:
             raise ValueError(f"sigmas={s} is not allowed; allowed: 0 <= sigma <= 1 (m)")

@@ -136,6 +136,11 @@ class DomainConf:
 LR_SCHEDULES = ("constant", "linear")
 """``constant``: the learning rate throughout; ``linear``: annealed linearly to 0 by the last
 episode (progress is counted in timesteps, so a resumed run continues the same schedule)."""
+VEC_ENVS = ("subproc", "dummy")
+"""How a run's envs are laid out (``wam.agents.factory.make_vec_env``): ``subproc``, one process
+each (a lone run uses more than one core); ``dummy``, all in the calling process (no pipes or
+pickling: less CPU per step, the better layout when processes run side by side). Both give the
+same numbers (``tests/test_run.py``), so the run's identity does not depend on it."""
 
 
 @dataclass
@@ -315,7 +320,7 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check(0 < a.learning_rate < 1, "algo.learning_rate", a.learning_rate, "0 < lr < 1")
     _check(0 < a.gamma <= 1, "algo.gamma", a.gamma, "0 < gamma <= 1")
     _check(a.initial_std > 0.01, "algo.initial_std", a.initial_std, "> 0.01")
-    _check(a.vec_env in ("subproc", "dummy"), "algo.vec_env", a.vec_env, "subproc, dummy")
+    _check(a.vec_env in VEC_ENVS, "algo.vec_env", a.vec_env, ", ".join(VEC_ENVS))
     _check(a.lr_schedule in LR_SCHEDULES, "algo.lr_schedule", a.lr_schedule,
            ", ".join(LR_SCHEDULES))
     _check(a.obs_norm in OBS_NORMS, "algo.obs_norm", a.obs_norm, ", ".join(OBS_NORMS))

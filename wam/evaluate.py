@@ -37,9 +37,9 @@ from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs as run_env_kwargs
-from wam.agents.factory import make_vec_env
+from wam.agents.factory import fresh_episodes
 from wam.agents.manifest import resolve_policy
-from wam.agents.rollout import EpisodeRecord, deterministic_episode, run_episodes
+from wam.agents.rollout import deterministic_episode
 from wam.agents.storage import PolicyFileError, load_run_policy
 from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
 from wam.envs.domain import Domain
@@ -75,31 +75,26 @@ def load_run(run_dir: Path) -> tuple[DictConfig, RecurrentPPO]:
     return load_run_policy(run_dir)
 
 
-def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, first_seed: int,
-              n: int) -> list[EpisodeRecord]:
-    venv = make_vec_env(kwargs, min(n_envs, n), first_seed, "subproc" if n_envs > 1 else "dummy")
-    try:
-        return run_episodes(model, venv, first_seed, n)
-    finally:
-        venv.close()
-
-
 def success_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
-                     batches: int, episodes: int, n_envs: int) -> pd.DataFrame:
-    """Rows ``condition, batch, episode, final_linking, success`` for each condition."""
+                     batches: int, episodes: int, n_envs: int,
+                     vec_env: str = "subproc") -> pd.DataFrame:
+    """Rows ``condition, batch, episode, final_linking, success`` for each condition
+    (``vec_env``: the envs' layout, ``wam.agents.factory.make_vec_env``; the same numbers)."""
     rows = []
     for c, (condition, overrides) in enumerate(conditions.items()):
         kwargs = env_kwargs(cfg, **overrides)
         for b in range(batches):
             seed = SUCCESS_SEED + 100_000 * c + 1000 * b
-            for k, r in enumerate(_episodes(model, kwargs, n_envs, seed, episodes)):
+            for k, r in enumerate(fresh_episodes(model, kwargs, n_envs, seed, episodes,
+                                                 kind=vec_env)):
                 rows.append({"condition": condition, "batch": b, "episode": k,
                              "final_linking": r.linking[-1], "success": int(r.success)})
     return pd.DataFrame(rows)
 
 
 def water_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
-                   batches: int, episodes: int, n_envs: int) -> pd.DataFrame:
+                   batches: int, episodes: int, n_envs: int,
+                   vec_env: str = "subproc") -> pd.DataFrame:
     """The success protocol's conditions (and floating, upright) in every other water model
     (``wam.sim.water``) than the one the run trained with, on the same seeds as
     ``success.csv``: rows ``water, condition, batch, episode, final_linking, success``."""
@@ -107,19 +102,20 @@ def water_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, d
     if cfg.scenario.name == "upright":
         groups.append({"floating": {"body": "standard", "motion": MotionParams(name="floating")}})
     frames = [success_protocol(cfg, model, {c: {**o, "water": mode} for c, o in group.items()},
-                               batches, episodes, n_envs).assign(water=mode)
+                               batches, episodes, n_envs, vec_env).assign(water=mode)
               for mode in WATER_MODES if mode != cfg.env.water for group in groups]
     columns = ["water", "condition", "batch", "episode", "final_linking", "success"]
     return pd.concat(frames, ignore_index=True)[columns]
 
 
 def noise_protocol(cfg: DictConfig, model: RecurrentPPO, sigmas: list[float], episodes: int,
-                   n_envs: int) -> pd.DataFrame:
+                   n_envs: int, vec_env: str = "subproc") -> pd.DataFrame:
     """Rows ``sigma, episode, step, linking``: Γ after every step, per perception noise σ."""
     rows = []
     for sigma in sigmas:
         kwargs = env_kwargs(cfg, noise_sigma=float(sigma), body="standard")
-        for k, r in enumerate(_episodes(model, kwargs, n_envs, NOISE_SEED, episodes)):
+        for k, r in enumerate(fresh_episodes(model, kwargs, n_envs, NOISE_SEED, episodes,
+                                             kind=vec_env)):
             rows += [{"sigma": float(sigma), "episode": k, "step": t, "linking": g}
                      for t, g in enumerate(r.linking)]
     return pd.DataFrame(rows)
@@ -179,27 +175,28 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
         conditions = {b: {"body": b, "motion": MotionParams(name="waves")}
                       for b in ("standard", "slim", "stout")}
     frames = []
+    envs = (ecfg.n_envs, str(ecfg.vec_env))
     if "success" in protocols:
         frames.append(success_protocol(cfg, model, conditions, ecfg.batches, ecfg.episodes,
-                                       ecfg.n_envs))
+                                       *envs))
     if "floating" in protocols and cfg.scenario.name == "upright":
         floating = {"floating": {"body": "standard", "motion": MotionParams(name="floating")}}
         frames.append(success_protocol(cfg, model, floating, ecfg.batches, ecfg.episodes,
-                                       ecfg.n_envs))
+                                       *envs))
     if frames:
         _write_csv(out / "success.csv", pd.concat(frames, ignore_index=True))
     if "water" in protocols:
         _write_csv(out / "water.csv", water_protocol(cfg, model, conditions, ecfg.batches,
-                                                     ecfg.episodes, ecfg.n_envs))
+                                                     ecfg.episodes, *envs))
     if "noise" in protocols and cfg.scenario.name == "upright":
         _write_csv(out / "noise.csv", noise_protocol(cfg, model, list(ecfg.sigmas),
-                                                     ecfg.episodes, ecfg.n_envs))
+                                                     ecfg.episodes, *envs))
     if "generalization" in protocols and cfg.scenario.name == "upright":
         g = ecfg.generalization
         grid = load_grid(g.conditions)
         _write_csv(out / "generalization.csv", generalization_protocol(
             cfg, model, grid, int(g.episodes), int(g.control_episodes), ecfg.n_envs,
-            bool(g.get("controls", True))))
+            bool(g.get("controls", True)), str(ecfg.vec_env)))
         _write_csv(out / "reachable.csv", reachable(cfg, grid))
     shown = dict(conditions)
     if cfg.scenario.name == "upright":

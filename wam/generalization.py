@@ -21,13 +21,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 
-from wam.agents.factory import env_kwargs, make_vec_env
-from wam.agents.rollout import EpisodeRecord, run_episodes
+from wam.agents.factory import env_kwargs, fresh_episodes
 from wam.envs.domain import RECORD_KEYS, Domain, from_dict
 from wam.envs.holding import HoldingEnv
 from wam.reach import condition_env, fixed_offset, scripted_linking
@@ -117,32 +115,25 @@ def episode_draws(cfg: DictConfig, grid: dict[str, Condition], name: str,
     return pd.DataFrame(rows, columns=["episode", *RECORD_KEYS])
 
 
-def _episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, seed: int, n: int,
-              feed: str = "closed",
-              replay: list[list[dict[str, np.ndarray]]] | None = None) -> list[EpisodeRecord]:
-    venv = make_vec_env(kwargs, min(n_envs, n), seed, "subproc" if n_envs > 1 else "dummy")
-    try:
-        return run_episodes(model, venv, seed, n, feed, replay)
-    finally:
-        venv.close()
-
-
 def generalization_protocol(cfg: DictConfig, model: RecurrentPPO,
                             grid: dict[str, Condition], episodes: int, control_episodes: int,
-                            n_envs: int, controls: bool = True) -> pd.DataFrame:
+                            n_envs: int, controls: bool = True,
+                            vec_env: str = "subproc") -> pd.DataFrame:
     """Rows ``COLUMNS``: every condition closed loop and, with ``controls``, open and shuffled
-    on the first ``control_episodes`` seeds of the closed-loop episodes."""
+    on the first ``control_episodes`` seeds of the closed-loop episodes (``vec_env``: the
+    envs' layout, ``wam.agents.factory.make_vec_env``; the same numbers either way)."""
     rows: list[dict[str, Any]] = []
     for c, condition in enumerate(grid.values()):
         kwargs = condition_kwargs(cfg, condition)
         seed = condition_seed(c)
-        closed = _episodes(model, kwargs, n_envs, seed, episodes)
+        closed = fresh_episodes(model, kwargs, n_envs, seed, episodes, kind=vec_env)
         runs = {"closed": closed}
         if controls and control_episodes > 0:
             m = min(control_episodes, episodes)
             replay = [r.observations for r in closed[:m]]
-            runs["open"] = _episodes(model, kwargs, n_envs, seed, m, "open")
-            runs["shuffled"] = _episodes(model, kwargs, n_envs, seed, m, "shuffled", replay)
+            runs["open"] = fresh_episodes(model, kwargs, n_envs, seed, m, "open", kind=vec_env)
+            runs["shuffled"] = fresh_episodes(model, kwargs, n_envs, seed, m, "shuffled", replay,
+                                              vec_env)
         for feed, records in runs.items():
             rows += [{"condition": condition.name, "kind": condition.kind, "feed": feed,
                       "episode": k, "final_linking": r.linking[-1], "success": int(r.success)}

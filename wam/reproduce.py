@@ -75,6 +75,13 @@ CONTROL_EPISODES = 50
 DEFAULT_JOBS = 2
 """Stage processes at a time: the 2-core machine's cores (one process keeps ~1.4 busy; two
 trainings at once take 0.79 of their serial time, three 0.77; ``wam.stages``)."""
+IN_PROCESS_TRAIN = ["algo.vec_env=dummy"]
+IN_PROCESS_EVAL = ["vec_env=dummy"]
+"""With ``--jobs`` > 1 every training and evaluation keeps its envs in its own process
+(``wam.config.VEC_ENVS``: the same runs and numbers, ``tests/test_run.py``): the processes side
+by side keep the cores busy anyway, and in-process envs save the pipes and pickling. Measured
+quiet: two 400-episode wide trainings at once 32.8 s against 38.3 s with subprocess envs; 200
+evaluation episodes 7.9 CPU-s against 9.4."""
 RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
 SUCCESS_TOLERANCE_PCT = 0.5
 LINKING_TOLERANCE = 1e-3
@@ -145,11 +152,11 @@ def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]
     commit = git_commit()  # before the chain writes into reports/ (the tree is dirty after)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    extra = [f"runs_root={runs}", "train.progress=false"]
+    extra = [f"runs_root={runs}", "train.progress=false", *(IN_PROCESS_TRAIN if jobs > 1 else [])]
     stages = [Stage("calibrate", ["-m", "wam.calibrate", "--out", str(out)])]
     for name in EXPERIMENTS:
         trains = train_stages(name, extra + (smoke_train(name) if preset == "smoke" else []))
-        stages += join(trains, functools.partial(experiment_stages, preset, runs, name))
+        stages += join(trains, functools.partial(experiment_stages, preset, runs, name, jobs))
     run_stages(stages, jobs, timings, ROOT,
                runs / ".reproduce" / time.strftime("%Y%m%d-%H%M%S") if jobs > 1 else None)
     report_runs = runs
@@ -183,12 +190,14 @@ def train_stages(name: str, extra: list[str]) -> list[Stage]:
                                     name, *job]) for job in sweep_file_jobs(name, extra)]
 
 
-def experiment_stages(preset: str, runs: Path, experiment: str) -> list[Stage]:
+def experiment_stages(preset: str, runs: Path, experiment: str, jobs: int = 1) -> list[Stage]:
     """What the chain does with an experiment's runs once all are trained: evaluate its shipped
     run (``EVAL_RUNS``) with every protocol and in the other water, every run of a
     ``GRID_EXPERIMENTS`` experiment on the grid, the transports of the shipped upright policy
-    and the cradle of the horizontal one. Stages of one run folder run one at a time."""
-    eval_extra = SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []
+    and the cradle of the horizontal one. Stages of one run folder run one at a time; with
+    ``jobs`` > 1 the evaluations keep their envs in-process (``IN_PROCESS_EVAL``)."""
+    eval_extra = [*(SMOKE_EVAL + SMOKE_GRID if preset == "smoke" else []),
+                  *(IN_PROCESS_EVAL if jobs > 1 else [])]
     wheres = tuple(where for where in EVAL_RUNS if where["experiment"] == experiment)
     shipped = shipped_runs(runs, wheres)
     grid = experiment_runs(runs, (experiment,)) if experiment in GRID_EXPERIMENTS else []
@@ -261,7 +270,9 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT, jobs: int = 1) -> int:
             if (run / "final_model.zip").exists():
                 shutil.rmtree(run / "eval", ignore_errors=True)
                 stages.append(Stage("evaluate", ["-m", "wam.evaluate", f"run_dir='{run}'",
-                                                 *evaluation_args(run, True)], str(run)))
+                                                 *evaluation_args(run, True),
+                                                 *(IN_PROCESS_EVAL if jobs > 1 else [])],
+                                    str(run)))
         run_stages(stages, jobs, timings, ROOT, Path(tmp) / "logs" if jobs > 1 else None)
         _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
              timings)

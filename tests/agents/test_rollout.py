@@ -72,3 +72,30 @@ def test_bad_feed_is_refused() -> None:
         run_episodes(RecordingModel(), venv(1), 0, 1, feed="blind")
     with pytest.raises(ValueError, match="needs the closed-loop observations"):
         run_episodes(RecordingModel(), venv(1), 0, 1, feed="shuffled")
+
+
+@pytest.mark.parametrize("feed", ["closed", "shuffled"])
+def test_fresh_episodes_are_the_same_in_subprocesses_and_in_process(feed: str) -> None:
+    """``vec_env`` lays the envs out: subprocess and in-process envs give the same episodes
+    (Γ, success and every observation), fed the policy's own or another episode's views."""
+    from wam.agents.factory import fresh_episodes
+
+    kwargs = {"obs": "wl", "max_steps": 3}
+    replay = [r.observations for r in fresh_episodes(RecordingModel(), kwargs, 2, 40, 3,
+                                                     kind="dummy")]
+    got = {kind: fresh_episodes(RecordingModel(), kwargs, 2, 40, 3, feed, replay, kind)
+           for kind in ("subproc", "dummy")}
+    for a, b in zip(got["subproc"], got["dummy"], strict=True):
+        assert (a.seed, a.linking, a.success) == (b.seed, b.linking, b.success)
+        for x, y in zip(a.observations, b.observations, strict=True):
+            assert x.keys() == y.keys()
+            for key in x:
+                np.testing.assert_array_equal(x[key], y[key])
+    assert len({r.linking[-1] for r in got["dummy"]}) == 3  # the episodes differ
+
+
+def test_an_unknown_env_layout_is_named() -> None:
+    from wam.agents.factory import make_vec_env
+
+    with pytest.raises(ValueError, match=r"^vec_env='threads' is not known; allowed: subproc"):
+        make_vec_env({"obs": "w"}, 2, 0, "threads")

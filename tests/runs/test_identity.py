@@ -9,10 +9,18 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
 
-from wam.config import ADDED_KEYS, Config, load_run_config, register_configs, validate
+from wam.config import (
+    ADDED_KEYS,
+    Config,
+    ConfigError,
+    load_run_config,
+    register_configs,
+    validate,
+)
 from wam.runs.folders import read_config, run_folders
 from wam.runs.identity import (
     EXCLUDED,
+    LAYOUT,
     config_hash,
     config_text,
     differences,
@@ -40,7 +48,7 @@ def cfg_of() -> Iterator[Callable[..., DictConfig]]:
     "train.episodes=16", "motion=still", "motion.amplitude=0.1", "body.height=1.9",
     "body=slim", "algo.learning_rate=1e-4", "algo=perceive", "domain=wide", "obs=w",
     "noise.sigma=0.1", "env.max_steps=12", "domain.offset=[0.1,0.0]", "train.torch_threads=2",
-    "algo.vec_env=dummy", "train.checkpoint_every=100", "scenario=horizontal"])
+    "train.checkpoint_every=100", "scenario=horizontal"])
 def test_a_different_config_is_a_different_folder(cfg_of, override: str) -> None:
     base, other = cfg_of(), cfg_of(override)
     assert config_hash(other) != config_hash(base)
@@ -48,9 +56,20 @@ def test_a_different_config_is_a_different_folder(cfg_of, override: str) -> None
 
 
 @pytest.mark.parametrize("override", ["seed=3", "runs_root=/elsewhere", "train.progress=false",
-                                      "experiment=other"])
-def test_excluded_keys_keep_the_identity(cfg_of, override: str) -> None:
+                                      "experiment=other", "algo.vec_env=dummy"])
+def test_excluded_and_layout_keys_keep_the_identity(cfg_of, override: str) -> None:
     assert config_hash(cfg_of(override)) == config_hash(cfg_of())
+
+
+def test_layout_keys_count_at_the_value_every_earlier_run_has(cfg_of) -> None:
+    """``LAYOUT``: ``algo.vec_env`` counts as ``subproc`` (the default and the value of every
+    published run), so ``algo=paper`` (in-process envs) is one run either way."""
+    assert LAYOUT == {"algo.vec_env": "subproc"} and cfg_of().algo.vec_env == "subproc"
+    paper = cfg_of("algo=paper")
+    assert paper.algo.vec_env == "dummy"
+    assert config_hash(paper) == config_hash(cfg_of("algo=paper", "algo.vec_env=subproc"))
+    with pytest.raises(ConfigError, match=r"^algo\.vec_env='threads'.*allowed: subproc, dummy"):
+        cfg_of("algo.vec_env=threads")
 
 
 def test_seeds_of_one_config_are_siblings(cfg_of) -> None:
@@ -70,6 +89,8 @@ def test_every_excluded_key_is_a_schema_key() -> None:
     for key in EXCLUDED:
         assert OmegaConf.select(schema, key, throw_on_missing=False) is not None or key == "seed"
         assert EXCLUDED[key]
+    for key in LAYOUT:
+        assert OmegaConf.select(schema, key, throw_on_missing=False) is not None
 
 
 def test_an_old_config_without_added_keys_has_the_identity_of_its_legacy_values(cfg_of) -> None:

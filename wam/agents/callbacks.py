@@ -125,9 +125,10 @@ class TrainingMonitor(BaseCallback):
         return self.wall_offset + time.perf_counter() - self.t0
 
     def _on_step(self) -> bool:
-        rewards, dones = self.locals["rewards"], self.locals["dones"]
-        infos = self.locals["infos"]
-        self.ep_reward += rewards
+        dones, infos = self.locals["dones"], self.locals["infos"]
+        # as the learner's rollout buffer stores them (float32), whatever the env layout gives
+        # (subprocess envs hand float64 on, in-process ones float32): the log is the same
+        self.ep_reward += np.asarray(self.locals["rewards"], dtype=np.float32)
         self.ep_len += 1
         for i in np.flatnonzero(dones):
             self.episodes += 1

@@ -6,6 +6,7 @@ from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.utils import LinearSchedule
@@ -13,7 +14,8 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 from wam.agents.normalise import measure
 from wam.agents.policy import TopologyExtractor, TopologyLstmPolicy
-from wam.config import body_params, domain_of
+from wam.agents.rollout import EpisodeRecord, run_episodes
+from wam.config import VEC_ENVS, body_params, domain_of
 from wam.envs.holding import HoldingEnv
 from wam.envs.reward import RewardParams
 from wam.sim.controller import ControllerParams
@@ -54,12 +56,52 @@ def _env_factory(kwargs: dict[str, Any]) -> Callable[[], gym.Env]:
 
 
 def make_vec_env(kwargs: dict[str, Any], n_envs: int, seed: int, kind: str = "subproc") -> VecEnv:
-    """``n_envs`` copies of the env; env ``i`` is seeded ``seed + i`` at its first reset."""
+    """``n_envs`` copies of the env; env ``i`` is seeded ``seed + i`` at its first reset.
+
+    Args:
+        kwargs: ``HoldingEnv``'s keyword arguments.
+        n_envs: how many envs.
+        seed: the first env's seed.
+        kind: one of ``VEC_ENVS`` (``wam.config``): ``subproc`` (one process per env; a single
+            env stays in this process) or ``dummy`` (all in this process). The numbers are the
+            same either way.
+
+    Raises:
+        ValueError: an unknown ``kind``.
+    """
+    if kind not in VEC_ENVS:
+        raise ValueError(f"vec_env={kind!r} is not known; allowed: {', '.join(VEC_ENVS)}")
     fns = [_env_factory(kwargs) for _ in range(n_envs)]
     venv: VecEnv = SubprocVecEnv(fns, start_method="fork") if kind == "subproc" and n_envs > 1 \
         else DummyVecEnv(fns)
     venv.seed(seed)
     return venv
+
+
+def fresh_episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, first_seed: int,
+                   n: int, feed: str = "closed",
+                   replay: list[list[dict[str, np.ndarray]]] | None = None,
+                   kind: str = "subproc") -> list[EpisodeRecord]:
+    """``n`` deterministic episodes of a new ``HoldingEnv(**kwargs)`` vector env, closed after.
+
+    Args:
+        model: the policy.
+        kwargs: ``HoldingEnv``'s keyword arguments.
+        n_envs: envs at a time (at most ``n``).
+        first_seed: episode ``k`` is reset with seed ``first_seed + k``.
+        n: how many episodes.
+        feed: what the policy is fed (``wam.agents.rollout.FEEDS``).
+        replay: the closed-loop observations a ``shuffled`` feed needs.
+        kind: the env layout (``make_vec_env``; the same numbers either way).
+
+    Returns:
+        One ``EpisodeRecord`` per episode (``wam.agents.rollout.run_episodes``).
+    """
+    venv = make_vec_env(kwargs, min(n_envs, n), first_seed, kind)
+    try:
+        return run_episodes(model, venv, first_seed, n, feed, replay)
+    finally:
+        venv.close()
 
 
 def policy_kwargs(cfg: DictConfig) -> dict[str, Any]:

@@ -12,9 +12,9 @@ runs (``wam.report.collect``).
 The canonical config: the saved or composed config with the keys added since older runs were
 made filled in with the value those runs used (``wam.config.ADDED_KEYS``), merged onto the
 schema (``wam.config.Config``, so every key is present with its type: ``2`` and ``2.0`` are the
-same height), without the keys of ``EXCLUDED`` and without the ``ADDED_KEYS`` keys that hold
-their legacy value (adding a key with an ``ADDED_KEYS`` entry never renames earlier runs),
-serialised as sorted JSON.
+same height), without the keys of ``EXCLUDED``, with the ``LAYOUT`` keys at their one value,
+and without the ``ADDED_KEYS`` keys that hold their legacy value (adding a key with an
+``ADDED_KEYS`` entry never renames earlier runs), serialised as sorted JSON.
 """
 
 from __future__ import annotations
@@ -38,9 +38,16 @@ EXCLUDED = {
     "train.progress": "the progress bar only; nothing of the run depends on it",
 }
 """The keys the identity leaves out, each with the reason. Everything else is in it, also the
-keys that only change how fast a run goes (``train.torch_threads``, ``algo.vec_env``: thread
-count and process layout may change float rounding) and ``train.checkpoint_every`` (a resumed
-run restarts its environments at a checkpoint, so it decides the result after an interruption)."""
+keys that only change how fast a run goes but may change float rounding
+(``train.torch_threads``: the thread count of torch's reductions) and
+``train.checkpoint_every`` (a resumed run restarts its environments at a checkpoint, so it
+decides the result after an interruption)."""
+LAYOUT = {"algo.vec_env": "subproc"}
+"""Keys the identity holds at one value (the one every earlier run has, so no run is renamed):
+they choose how the work is laid out and provably not the numbers. ``algo.vec_env``: the envs in
+subprocesses or in the training process give the same episodes, rewards and policy
+(``tests/test_run.py``), so a run trained either way is the same run (the chain trains
+in-process when it runs two trainings at once, ``wam.reproduce``)."""
 HASH_CHARS = 8
 """Hex digits of the SHA-256 in the folder name (32 bits: a collision needs ~65 000 configs in
 one experiment, and is refused, never merged: see ``wam.run``)."""
@@ -61,6 +68,14 @@ def _drop(tree: dict[str, Any], dotted: str) -> None:
         node = node.get(part) if isinstance(node, dict) else None
     if isinstance(node, dict):
         node.pop(leaf, None)
+
+
+def _set(tree: dict[str, Any], dotted: str, value: Any) -> None:
+    *parents, leaf = dotted.split(".")
+    node: Any = tree
+    for part in parents:
+        node = node[part]
+    node[leaf] = value
 
 
 def lookup(tree: Mapping[str, Any], dotted: str) -> Any:
@@ -118,6 +133,8 @@ def identity(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
     tree = copy.deepcopy(dict(normalised(cfg)))
     for key in EXCLUDED:
         _drop(tree, key)
+    for key, value in LAYOUT.items():
+        _set(tree, key, value)
     for key, legacy in ADDED_KEYS.items():
         if lookup(tree, key) == legacy:
             _drop(tree, key)
