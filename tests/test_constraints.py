@@ -38,8 +38,9 @@ def test_off_pins_names_what_differs_and_what_is_missing() -> None:
     assert off_pins({"mujoco": "4.2.0", "torch": "2.13.0", "numpy": "2.4.6"}, pinned) == {}
 
 
-PRE_PIN_RUNS = 36
-"""Published runs made with MuJoCo 4.0.1, before the pins (docs/reproducibility.md)."""
+PRE_PIN_RUNS = 0
+"""Published runs made with MuJoCo 4.0.1, before the pins: 36 until the chain's rerun at
+f1e50ac republished every run with the pins (docs/reproducibility.md)."""
 
 
 def test_published_runs_and_the_pins() -> None:

@@ -168,17 +168,22 @@ def other_runs(train_run: Callable[..., TinyRun], tmp_path_factory: pytest.TempP
         return {k: f.result() for k, f in futures.items()}
 
 
-def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
-                                                   other_runs: dict[str, TinyRun]) -> None:
-    again = other_runs["same"]
-    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, again))
+def assert_same_results(a: TinyRun, b: TinyRun) -> None:
+    """Two runs logged the same episodes (all but their wall times), online evaluations and
+    final evaluation."""
+    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (a, b))
     columns = [c for c in EPISODE_FIELDS if c != "wall_time"]
     pd.testing.assert_frame_equal(first[columns], second[columns], check_exact=True)
-    assert (tiny_run.run_dir / "online_eval.csv").read_bytes() == (
-        again.run_dir / "online_eval.csv").read_bytes()
-    s1, s2 = (json.loads((r.run_dir / "summary.json").read_text()) for r in (tiny_run, again))
-    assert s1["success_rate"] == s2["success_rate"]
-    assert s1["final_linking_mean"] == s2["final_linking_mean"]
+    assert (a.run_dir / "online_eval.csv").read_bytes() == (
+        b.run_dir / "online_eval.csv").read_bytes()
+    s1, s2 = (json.loads((r.run_dir / "summary.json").read_text()) for r in (a, b))
+    assert (s1["success_rate"], s1["final_linking_mean"]) == (
+        s2["success_rate"], s2["final_linking_mean"])
+
+
+def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
+                                                   other_runs: dict[str, TinyRun]) -> None:
+    assert_same_results(tiny_run, other_runs["same"])
 
 
 def test_env_layout_changes_no_number_and_not_the_identity(
@@ -195,14 +200,7 @@ def test_env_layout_changes_no_number_and_not_the_identity(
         tiny_run.runs_root)
     assert "vec_env: subproc" in (sub.run_dir / "config.yaml").read_text()
     assert "vec_env: dummy" in (tiny_run.run_dir / "config.yaml").read_text()
-    first, second = (pd.read_csv(r.run_dir / "episodes.csv") for r in (tiny_run, sub))
-    columns = [c for c in EPISODE_FIELDS if c != "wall_time"]
-    pd.testing.assert_frame_equal(first[columns], second[columns], check_exact=True)
-    assert (tiny_run.run_dir / "online_eval.csv").read_bytes() == (
-        sub.run_dir / "online_eval.csv").read_bytes()
-    s1, s2 = (json.loads((r.run_dir / "summary.json").read_text()) for r in (tiny_run, sub))
-    assert (s1["success_rate"], s1["final_linking_mean"]) == (
-        s2["success_rate"], s2["final_linking_mean"])
+    assert_same_results(tiny_run, sub)
     weights = []
     for run in (tiny_run, sub):
         with zipfile.ZipFile(run.run_dir / "final_model.zip") as z:

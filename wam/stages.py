@@ -4,7 +4,10 @@ Each stage is one ``python`` process (a training run, an evaluation, a transport
 is deterministic on its own, so running two at once changes only wall times, never a number:
 on the 2-core machine one training process keeps the cores ~1.4 of 2 busy (its PPO update,
 online evaluation and start-up are serial), and a second process fills the gaps (measured:
-two wide trainings at once finish in 0.79 of their serial time, three in 0.77).
+two wide trainings at once finish in 0.79 of their serial time, three in 0.77). Side by side,
+the chain has each process keep its envs in-process (``wam.reproduce.IN_PROCESS_TRAIN``), one
+core each: two such trainings at once take 0.86 of two with subprocess envs, three no less
+than two.
 
 Two rules keep concurrent stages from racing:
 

@@ -95,7 +95,9 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
     verdict = "within" if total <= res["target_min"] else "over"
     lines += ["", f"Total {fmt.num(total, 1)} min serial, {verdict} the "
               f"{fmt.num(res['target_min'], 0)}-minute target for the whole `nox -s reproduce`. "
-              "Each training process steps its 8 environments in subprocesses on both cores "
-              "but keeps them only ~1.4 of 2 busy; the chain runs its processes two at a time "
-              "(`--jobs`, `wam/stages.py`), which takes ≈ 0.79 of the serial time.", ""]
+              "A training process alone steps its 8 environments in subprocesses and keeps the "
+              "2 cores only ~1.4 busy; the chain runs its processes two at a time (`--jobs`, "
+              "`wam/stages.py`), each with its environments in-process (`algo.vec_env=dummy`, "
+              "`vec_env=dummy`: the same numbers, less CPU), so together they keep both cores "
+              "busy.", ""]
     return lines
