@@ -232,3 +232,34 @@ def test_a_horizontal_run_is_scored_on_the_three_bodies(monkeypatch: pytest.Monk
                                            "vec_env": "dummy"}))
     assert list(seen) == ["horizontal", "horizontal-slim", "horizontal-stout"]
     assert seen["horizontal"] == {} and seen["horizontal-stout"] == {"body": "stout"}
+
+
+def test_success_draws_replay_the_protocol_episodes(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``success_draws`` replays the seeds and envs ``success_protocol`` runs, condition by
+    condition and batch by batch, its rows in ``success.csv``'s order; the upright conditions
+    are Table II's bodies in waves and floating is a separate call."""
+    import wam.evaluate as ev
+    from wam.agents.factory import fresh_draws
+    from wam.agents.rollout import EpisodeRecord
+    from wam.config import Config, validate
+
+    calls: list[tuple[dict, int, int]] = []
+
+    def fake(model, kwargs, n_envs, first_seed, n, **_):  # noqa: ANN001, ANN003
+        calls.append((kwargs, first_seed, n))
+        return [EpisodeRecord(seed=first_seed + k, linking=[0.0], success=False, final_info={},
+                              first_obs={}, final_obs={}, observations=[]) for k in range(n)]
+
+    monkeypatch.setattr(ev, "fresh_episodes", fake)
+    cfg = validate(OmegaConf.structured(Config))
+    conditions = ev.table_conditions("upright")
+    assert list(conditions) == ["standard", "slim", "stout"]
+    assert list(ev.floating_conditions()) == ["floating"]
+    rows = ev.success_protocol(cfg, None, conditions, 2, 3, 2)
+    draws = ev.success_draws(cfg, conditions, 2, 3)
+    assert draws[["condition", "batch", "episode"]].equals(rows[["condition", "batch", "episode"]])
+    assert [seed for _, seed, _ in calls] == [ev.success_seed(c, b) for c in range(3)
+                                              for b in range(2)]
+    replayed = [d["offset_x"] for kwargs, seed, n in calls for d in fresh_draws(kwargs, seed, n)]
+    assert list(draws["offset_x"]) == replayed
+    assert draws["offset_x"].nunique() == 18 and draws["offset_x"].abs().max() <= 0.2

@@ -87,3 +87,47 @@ def test_reach_along_x_searches_from_the_scripted_hold(tool: ModuleType) -> None
     assert centre["scripted"] > 1.5 and centre["searched"] > 1.5   # the paper's hold passes
     assert far["searched"] < 1.5          # 45 cm farther: out of reach
     assert (out["penetration_mm"] >= 0).all()
+
+
+def test_table2_joins_each_episode_with_its_placement(tool: ModuleType, tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """``--table2``: success.csv's episodes (held exactly when placed more than 10 cm away from
+    the robot here) land in their own placement bands, one column per condition, and the σ = 0
+    noise episodes come beside them with their mean final Γ."""
+    from wam.agents.factory import fresh_draws
+    from wam.evaluate import (
+        NOISE_SEED,
+        env_kwargs,
+        floating_conditions,
+        success_draws,
+        table_conditions,
+    )
+
+    run = _run(tmp_path / "a" / "seed=0", "wl", draws=False)
+    cfg = OmegaConf.structured(Config)
+    draws = pd.concat([success_draws(cfg, table_conditions("upright"), 2, 3),
+                       success_draws(cfg, floating_conditions(), 2, 3)], ignore_index=True)
+    rows = draws[["condition", "batch", "episode"]].assign(
+        final_linking=2.0, success=(draws["offset_x"] > 0.1).astype(int))
+    rows.sample(frac=1.0, random_state=0).to_csv(run / "eval" / "success.csv", index=False)
+    noise_x = [d["offset_x"] for d in fresh_draws(env_kwargs(cfg, noise_sigma=0.0), NOISE_SEED,
+                                                  4)]
+    pd.DataFrame({"sigma": 0.0, "episode": range(4), "step": 10,
+                  "linking": [1.8 if x > 0.1 else 1.0 for x in noise_x]}).to_csv(
+        run / "eval" / "noise.csv", index=False)
+    assert tool.main([str(tmp_path), "--table2"]) == 0
+    out = capsys.readouterr().out
+    assert "| final x (m) | standard | slim | stout | floating | noise σ = 0 |" in out
+    rows_out = [line.split("|")[2:-1] for line in out.splitlines() if line.startswith("| (")]
+    counts = [0] * 5
+    for band, cells in zip(tool.BANDS, rows_out, strict=False):
+        for i, cell in enumerate(cells):
+            if "(" in cell:
+                counts[i] += int(cell.split("(")[1].rstrip(") "))
+                assert cell.split("(")[0].strip() == ("100" if band >= 0.1 else "0")
+    assert counts == [6, 6, 6, 6, 4]
+    held = sum(x > 0.1 for x in noise_x)
+    assert 0 < held < 4                               # both kinds among the four
+    assert f"held 1.80 ({held}), failed 1.00 ({4 - held})" in out
+    assert tool.main([str(tmp_path / "a" / "seed=0" / "eval"), "--table2"]) == 2
+    assert "no complete wl run with eval/success.csv" in capsys.readouterr().err

@@ -37,12 +37,12 @@ from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs as run_env_kwargs
-from wam.agents.factory import fresh_episodes
+from wam.agents.factory import fresh_draws, fresh_episodes
 from wam.agents.manifest import resolve_policy
 from wam.agents.rollout import deterministic_episode
 from wam.agents.storage import PolicyFileError, load_run_policy
 from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
-from wam.envs.domain import Domain
+from wam.envs.domain import RECORD_KEYS, Domain
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
 from wam.generalization import generalization_protocol, load_grid, reachable
@@ -75,6 +75,54 @@ def load_run(run_dir: Path) -> tuple[DictConfig, RecurrentPPO]:
     return load_run_policy(run_dir)
 
 
+def table_conditions(scenario: str) -> dict[str, dict[str, Any]]:
+    """The success protocol's conditions (Table II's bodies) of a scenario: name → env
+    overrides. Upright: ``standard``, ``slim``, ``stout`` in waves; horizontal: its own scenario
+    on the same bodies (``horizontal`` is the standard body, first, so it keeps its seeds)."""
+    if scenario == "horizontal":
+        return {"horizontal": {}, **{f"horizontal-{b}": {"body": b}
+                                     for b in PRESETS if b != "standard"}}
+    return {b: {"body": b, "motion": MotionParams(name="waves")}
+            for b in ("standard", "slim", "stout")}
+
+
+def floating_conditions() -> dict[str, dict[str, Any]]:
+    """The ``floating`` protocol's one condition (upright only): the standard body tilted and
+    fixed (``wam.sim.motion``); it runs on the standard body's seeds."""
+    return {"floating": {"body": "standard", "motion": MotionParams(name="floating")}}
+
+
+def success_seed(condition: int, batch: int) -> int:
+    """The reset seed of the first episode of ``batch`` of the ``condition``-th condition of a
+    success-protocol call (episode ``k`` has this ``+ k``)."""
+    return SUCCESS_SEED + 100_000 * condition + 1000 * batch
+
+
+def success_draws(cfg: DictConfig, conditions: dict[str, dict], batches: int,
+                  episodes: int) -> pd.DataFrame:
+    """What the paper's test domain drew for each episode of ``success_protocol`` (placement
+    offset and wave phase: ``wam.envs.domain.RECORD_KEYS``), replayed from the reset seeds
+    without stepping (``wam.agents.factory.fresh_draws``): they say where a condition's episodes
+    fail without re-running them.
+
+    Args:
+        cfg: the run's config.
+        conditions: the conditions, in the order of the protocol call (it fixes the seeds).
+        batches: batches per condition.
+        episodes: episodes per batch.
+
+    Returns:
+        Rows ``condition, batch, episode`` and the record's keys, in ``success.csv``'s order.
+    """
+    rows = [{"condition": condition, "batch": b, "episode": k,
+             **{key: drawn[key] for key in RECORD_KEYS}}
+            for c, (condition, overrides) in enumerate(conditions.items())
+            for b in range(batches)
+            for k, drawn in enumerate(fresh_draws(env_kwargs(cfg, **overrides),
+                                                  success_seed(c, b), episodes))]
+    return pd.DataFrame(rows, columns=["condition", "batch", "episode", *RECORD_KEYS])
+
+
 def success_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, dict],
                      batches: int, episodes: int, n_envs: int,
                      vec_env: str = "subproc") -> pd.DataFrame:
@@ -84,7 +132,7 @@ def success_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str,
     for c, (condition, overrides) in enumerate(conditions.items()):
         kwargs = env_kwargs(cfg, **overrides)
         for b in range(batches):
-            seed = SUCCESS_SEED + 100_000 * c + 1000 * b
+            seed = success_seed(c, b)
             for k, r in enumerate(fresh_episodes(model, kwargs, n_envs, seed, episodes,
                                                  kind=vec_env)):
                 rows.append({"condition": condition, "batch": b, "episode": k,
@@ -100,7 +148,7 @@ def water_protocol(cfg: DictConfig, model: RecurrentPPO, conditions: dict[str, d
     ``success.csv``: rows ``water, condition, batch, episode, final_linking, success``."""
     groups = [conditions]
     if cfg.scenario.name == "upright":
-        groups.append({"floating": {"body": "standard", "motion": MotionParams(name="floating")}})
+        groups.append(floating_conditions())
     frames = [success_protocol(cfg, model, {c: {**o, "water": mode} for c, o in group.items()},
                                batches, episodes, n_envs, vec_env).assign(water=mode)
               for mode in WATER_MODES if mode != cfg.env.water for group in groups]
@@ -167,22 +215,15 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
     out = run_dir / "eval"
     out.mkdir(exist_ok=True)
     protocols = list(ecfg.protocols)
-    conditions: dict[str, dict[str, Any]]
-    if cfg.scenario.name == "horizontal":
-        conditions = {"horizontal": {}, **{f"horizontal-{b}": {"body": b}
-                                           for b in PRESETS if b != "standard"}}
-    else:
-        conditions = {b: {"body": b, "motion": MotionParams(name="waves")}
-                      for b in ("standard", "slim", "stout")}
+    conditions = table_conditions(str(cfg.scenario.name))
     frames = []
     envs = (ecfg.n_envs, str(ecfg.vec_env))
     if "success" in protocols:
         frames.append(success_protocol(cfg, model, conditions, ecfg.batches, ecfg.episodes,
                                        *envs))
     if "floating" in protocols and cfg.scenario.name == "upright":
-        floating = {"floating": {"body": "standard", "motion": MotionParams(name="floating")}}
-        frames.append(success_protocol(cfg, model, floating, ecfg.batches, ecfg.episodes,
-                                       *envs))
+        frames.append(success_protocol(cfg, model, floating_conditions(), ecfg.batches,
+                                       ecfg.episodes, *envs))
     if frames:
         _write_csv(out / "success.csv", pd.concat(frames, ignore_index=True))
     if "water" in protocols:
@@ -200,7 +241,7 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
         _write_csv(out / "reachable.csv", reachable(cfg, grid))
     shown = dict(conditions)
     if cfg.scenario.name == "upright":
-        shown["floating"] = {"body": "standard", "motion": MotionParams(name="floating")}
+        shown.update(floating_conditions())
     if "pictures" in protocols:
         atomic_write_json(out / "holds.json", pictures(cfg, model, shown, out))
     if "video" in protocols:

@@ -25,9 +25,8 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 from sb3_contrib import RecurrentPPO
 
-from wam.agents.factory import env_kwargs, fresh_episodes
+from wam.agents.factory import env_kwargs, fresh_draws, fresh_episodes
 from wam.envs.domain import RECORD_KEYS, Domain, from_dict
-from wam.envs.holding import HoldingEnv
 from wam.reach import condition_env, fixed_offset, scripted_linking
 from wam.sim.humanoid import make_params
 from wam.sim.motion import MotionParams
@@ -87,9 +86,8 @@ def episode_draws(cfg: DictConfig, grid: dict[str, Condition], name: str,
                   episodes: int) -> pd.DataFrame:
     """What the domain drew for each protocol episode of condition ``name`` (placement offset,
     drift, waves, tilt: ``wam.envs.domain.RECORD_KEYS``), replayed from the episodes' reset seeds
-    without stepping. The draw happens at reset, before any action, so these are the values the
-    protocol's closed-loop and control episodes had; they say *where* a condition's episodes
-    fail (e.g. how far a drift carried the person) without re-running them.
+    without stepping (``wam.agents.factory.fresh_draws``): the values the protocol's closed-loop
+    and control episodes had, e.g. how far a drift carried the person.
 
     Args:
         cfg: the run's config (its env settings, as the protocol used them).
@@ -105,13 +103,9 @@ def episode_draws(cfg: DictConfig, grid: dict[str, Condition], name: str,
     """
     if name not in grid:
         raise KeyError(f"condition {name!r} is not in the grid; allowed: {', '.join(grid)}")
-    seed = condition_seed(list(grid).index(name))
-    env = HoldingEnv(**condition_kwargs(cfg, grid[name]))
-    try:
-        rows = [{"episode": k, **{key: env.reset(seed=seed + k)[1]["domain"][key]
-                                  for key in RECORD_KEYS}} for k in range(episodes)]
-    finally:
-        env.close()
+    draws = fresh_draws(condition_kwargs(cfg, grid[name]), condition_seed(list(grid).index(name)),
+                        episodes)
+    rows = [{"episode": k, **{key: d[key] for key in RECORD_KEYS}} for k, d in enumerate(draws)]
     return pd.DataFrame(rows, columns=["episode", *RECORD_KEYS])
 
 

@@ -57,14 +57,26 @@ def off_pins(recorded: dict[str, str], pinned: dict[str, str]) -> dict[str, tupl
     return out
 
 
-def git_commit() -> str:
-    """The checkout's commit (``+dirty`` when it has uncommitted changes), or ``unknown``."""
-    root = Path(__file__).resolve().parent.parent
+OUTPUT_DIRS = ("reports",)
+"""Tracked folders the pipeline writes its results into: uncommitted changes there do not make
+a checkout ``+dirty`` (the chain rewrites ``reports/runs`` while it trains, from the same code)."""
+
+
+def git_commit(root: Path | None = None) -> str:
+    """The checkout's commit, ``+dirty`` when it has uncommitted changes outside
+    ``OUTPUT_DIRS`` (to the code, configs or docs that made a number), or ``unknown``.
+
+    Args:
+        root: the checkout (default: the one this package is in).
+    """
+    root = root or Path(__file__).resolve().parent.parent
+    outside = [".", *(f":(exclude){d}" for d in OUTPUT_DIRS)]
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, check=True,
                                 capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               cwd=root, check=True, capture_output=True, text=True).stdout
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
+                                *outside], cwd=root, check=True, capture_output=True,
+                               text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return commit + ("+dirty" if dirty.strip() else "")

@@ -149,7 +149,7 @@ def publish(runs: Path, dest: Path) -> None:
 def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]:
     """Train, evaluate, (publish,) report, ``jobs`` processes at a time (``wam.stages``);
     return the summed wall time of each stage."""
-    commit = git_commit()  # before the chain writes into reports/ (the tree is dirty after)
+    commit = git_commit()  # the code the chain starts from (its outputs never make it dirty)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     extra = [f"runs_root={runs}", "train.progress=false", *(IN_PROCESS_TRAIN if jobs > 1 else [])]

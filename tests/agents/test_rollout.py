@@ -99,3 +99,17 @@ def test_an_unknown_env_layout_is_named() -> None:
 
     with pytest.raises(ValueError, match=r"^vec_env='threads' is not known; allowed: subproc"):
         make_vec_env({"obs": "w"}, 2, 0, "threads")
+
+
+def test_fresh_draws_are_the_episodes_draws() -> None:
+    """What ``fresh_draws`` replays is what ``fresh_episodes``' episodes recorded at their end,
+    episode by episode (three episodes, two envs: seeded in chunks); other seeds draw others."""
+    from wam.agents.factory import fresh_draws, fresh_episodes
+
+    kwargs = {"obs": "w", "max_steps": 2}
+    records = fresh_episodes(RecordingModel(), kwargs, 2, 70, 3, kind="dummy")
+    draws = fresh_draws(kwargs, 70, 3)
+    assert draws == [r.final_info["domain"] for r in records]
+    assert len({d["offset_x"] for d in draws}) == 3
+    assert fresh_draws(kwargs, 71, 2) == draws[1:]          # seed first_seed + k
+    assert fresh_draws(kwargs, 90, 1)[0]["offset_x"] != draws[0]["offset_x"]

@@ -27,6 +27,7 @@ from wam.runs.identity import (
     group_name,
     header,
     identity,
+    portable_command,
     run_dir_of,
     run_name,
 )
@@ -135,3 +136,15 @@ def test_committed_runs_are_in_their_configs_folders_and_load() -> None:
         assert (run / "config.yaml").read_text().startswith(f"# run {run.parent.name}:")
         assert load_run_config(run / "config.yaml").obs.name == config["obs"]["name"]
 
+
+
+def test_portable_command_drops_where_and_how_but_keeps_what() -> None:
+    """The manifest's training command: no machine path, progress bar or env layout; every key
+    of the identity, the seed and the preset stay."""
+    made = ("python -m wam.run --config-dir sweeps --config-name wide seed=0 obs=wl "
+            "runs_root=/work/wt9/runs train.progress=False algo.vec_env=dummy "
+            "train.episodes=15000 +experiment=x")
+    assert portable_command(made) == ("python -m wam.run --config-dir sweeps --config-name "
+                                      "wide seed=0 obs=wl train.episodes=15000 +experiment=x")
+    assert portable_command("python -m wam.run seed=3") == "python -m wam.run seed=3"
+    assert {"runs_root", "train.progress"} <= set(EXCLUDED) and "algo.vec_env" in LAYOUT

@@ -104,6 +104,27 @@ def fresh_episodes(model: RecurrentPPO, kwargs: dict[str, Any], n_envs: int, fir
         venv.close()
 
 
+def fresh_draws(kwargs: dict[str, Any], first_seed: int, n: int) -> list[dict[str, Any]]:
+    """What the env drew at the resets of ``fresh_episodes``' ``n`` episodes (placement, waves,
+    drift, tilt: ``info["domain"]``), replayed from the same seeds without stepping. The draw
+    happens at reset, before any action, so these are the values the episodes had, whatever
+    the policy did; they say where a protocol's episodes fail without re-running them.
+
+    Args:
+        kwargs: ``HoldingEnv``'s keyword arguments, as given to ``fresh_episodes``.
+        first_seed: episode ``k`` is reset with seed ``first_seed + k``.
+        n: how many episodes.
+
+    Returns:
+        One ``info["domain"]`` dict per episode.
+    """
+    env = HoldingEnv(**kwargs)
+    try:
+        return [dict(env.reset(seed=first_seed + k)[1]["domain"]) for k in range(n)]
+    finally:
+        env.close()
+
+
 def policy_kwargs(cfg: DictConfig) -> dict[str, Any]:
     """The policy's constructor arguments of a config (``algo.*``): the architecture that a
     saved state dict of the run fits."""

@@ -212,7 +212,9 @@ def sha256_file(path: str | Path) -> str:
 
 def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[str, Any]:
     """The manifest record of a shipped run: its folder (relative to ``root``), the SHA-256 of
-    its ``final_model.zip`` and the scenario and observation of its ``config.yaml``.
+    its ``final_model.zip``, the scenario, observation, domain and seed of its ``config.yaml``
+    and its training command without the machine's paths and layout
+    (``wam.runs.identity.portable_command``).
 
     Args:
         run_dir: the run folder (below ``root``).
@@ -223,11 +225,13 @@ def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[st
         A record with ``MANIFEST_FIELDS``.
     """
     from wam.config import load_run_config
+    from wam.runs.identity import portable_command
 
     run_dir = Path(run_dir)
     cfg = load_run_config(run_dir / "config.yaml")
     summary = run_dir / "summary.json"
     command = json.loads(summary.read_text()).get("command", "") if summary.exists() else ""
+    command = portable_command(command)
     return {"name": name, "run_dir": run_dir.resolve().relative_to(Path(root).resolve()).as_posix(),
             "sha256": sha256_file(run_dir / MODEL_FILE), "scenario": str(cfg.scenario.name),
             "obs": str(cfg.obs.name), "domain": str(cfg.domain.name), "seed": int(cfg.seed),

@@ -171,6 +171,18 @@ def run_dir_of(cfg: DictConfig) -> Path:
     return Path(cfg.runs_root) / str(cfg.experiment) / run_name(cfg) / f"seed={int(cfg.seed)}"
 
 
+def portable_command(command: str) -> str:
+    """``command`` (a ``wam.run`` command line as ``summary.json`` keeps it) without the
+    overrides that only say where on this machine or how the run was laid out, the
+    ``EXCLUDED`` keys but ``seed`` and ``experiment`` (which name the run's folder) and the
+    ``LAYOUT`` keys (e.g. ``runs_root=/some/machine/path``): the command that makes the same
+    run on another machine, as the policy manifest gives it."""
+    local = (set(EXCLUDED) - {"seed", "experiment"}) | set(LAYOUT)
+    kept = [word for word in command.split(" ")
+            if word.split("=", 1)[0].lstrip("+~") not in local or "=" not in word]
+    return " ".join(kept)
+
+
 def _flat(tree: Mapping[str, Any], prefix_: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in tree.items():
