@@ -21,10 +21,10 @@ from omegaconf import OmegaConf
 from wam.config import Config, load_run_config
 from wam.generalization import summarise
 
-SHOWN = ("obs.name", "domain.name", "domain.curriculum", "algo.obs_norm", "algo.critic",
-         "algo.memory", "algo.n_steps", "algo.batch_size", "algo.n_epochs", "algo.ent_coef",
-         "algo.initial_std", "algo.learning_rate", "algo.lr_schedule", "env.action_scale",
-         "env.action")
+SHOWN = ("obs.name", "domain.name", "domain.square", "domain.curriculum", "algo.obs_norm",
+         "algo.critic", "algo.memory", "algo.n_steps", "algo.batch_size", "algo.n_epochs",
+         "algo.ent_coef", "algo.initial_std", "algo.learning_rate", "algo.lr_schedule",
+         "env.action_scale", "env.action")
 
 
 def explained_variance(run: Path) -> float:
@@ -82,9 +82,9 @@ def table(root: Path) -> pd.DataFrame:
 def markdown(frame: pd.DataFrame) -> str:
     """A pipe table; floats with two decimals, missing values as ``–``."""
     def cell(v: object) -> str:
-        if isinstance(v, float):
-            return "–" if v != v else f"{v:.2f}"
-        return str(v)
+        if v is None or (isinstance(v, float) and v != v):   # no controls run: no value
+            return "–"
+        return f"{v:.2f}" if isinstance(v, float) else str(v)
     lines = ["| " + " | ".join(frame.columns) + " |", "|" + "---|" * len(frame.columns)]
     lines += ["| " + " | ".join(cell(v) for v in row) + " |"
               for row in frame.itertuples(index=False)]
