@@ -2,7 +2,7 @@
 # 3000 episodes (it learns more slowly than the upright one).
 #   python -m wam.run --config-dir sweeps --config-name horizontal -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - _self_
 

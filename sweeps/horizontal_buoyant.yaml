@@ -4,7 +4,7 @@
 # anchor weld, algo=perceive) — the four horizontal runs of the report's water section.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - _self_
 

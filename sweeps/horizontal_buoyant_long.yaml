@@ -3,7 +3,7 @@
 # (docs/horizontal.md); 40 000 episodes did worse (the learning rate decays over the budget).
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant_long -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - _self_
 

@@ -2,7 +2,7 @@
 # its own LSTM; docs/diagnosis.md), otherwise as sweeps/horizontal_buoyant.yaml.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant_perceive -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - override algo: perceive
   - _self_

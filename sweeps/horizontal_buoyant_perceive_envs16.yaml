@@ -5,7 +5,7 @@
 # 87 % (docs/horizontal.md); the shipped policy is the better one's.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant_perceive_envs16 -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - override algo: perceive
   - _self_

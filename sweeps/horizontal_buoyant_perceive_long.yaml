@@ -4,7 +4,7 @@
 # 2/85/0/0/40 % in their final evaluations (docs/horizontal.md); not in the chain.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_buoyant_perceive_long -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - override algo: perceive
   - _self_

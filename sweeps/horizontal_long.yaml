@@ -2,7 +2,7 @@
 # humanoid, 15 000 episodes, the comparison that chose the water model (docs/horizontal.md).
 #   python -m wam.run --config-dir sweeps --config-name horizontal_long -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - _self_
 

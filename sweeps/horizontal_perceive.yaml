@@ -2,7 +2,7 @@
 # with its own LSTM; docs/diagnosis.md), otherwise as sweeps/horizontal.yaml.
 #   python -m wam.run --config-dir sweeps --config-name horizontal_perceive -m
 defaults:
-  - config
+  - paper
   - override scenario: horizontal
   - override algo: perceive
   - _self_

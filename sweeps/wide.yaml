@@ -3,7 +3,7 @@
 # Seeds outermost, so that a partial sweep covers every representation.
 #   python -m wam.run --config-dir sweeps --config-name wide -m
 defaults:
-  - config
+  - paper
   - override domain: wide
   - override algo: perceive
   - _self_

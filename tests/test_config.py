@@ -94,8 +94,27 @@ def test_every_combination_composes_and_validates(compose_cfg) -> None:
         check_combination(compose_cfg, dict(zip(GROUPS, combo, strict=True)))
 
 
-def test_defaults_match_the_schema(compose_cfg) -> None:
-    cfg = compose_cfg()
+RECIPE = {"algo": {"name": "perceive", "obs_norm": "data", "critic": "separate"},
+          "domain": {"square": 0.5}, "env": {"laplacian_graph": "kernel"}}
+"""Where the defaults (the recipe, conf/config.yaml) differ from the schema's paper values."""
+
+
+def test_defaults_are_the_schema_plus_the_recipe(compose_cfg) -> None:
+    """The schema holds the paper's values (what every group file fills in from, so published
+    runs keep their identity); the default config differs from it in the recipe's keys only."""
+    cfg = OmegaConf.to_container(compose_cfg())
+    schema = OmegaConf.to_container(OmegaConf.structured(Config))
+    for group, values in RECIPE.items():
+        for key, value in values.items():
+            assert cfg[group][key] == value, f"{group}.{key}"
+            schema[group][key] = value
+    assert cfg == schema
+
+
+def test_the_paper_preset_is_the_schema(compose_cfg) -> None:
+    from hydra import compose
+
+    cfg = compose(config_name="paper")
     assert OmegaConf.to_container(cfg) == OmegaConf.to_container(OmegaConf.structured(Config))
     assert OmegaConf.get_type(cfg.algo).__name__ == "AlgoConf"
 
@@ -354,7 +373,8 @@ def test_a_curriculum_needs_a_randomised_domain(compose_cfg) -> None:
     for name in ("wide", "drift"):
         domain = domain_of(validate(compose_cfg(f"domain={name}", "domain.curriculum=0.5")))
         assert domain.curriculum == 0.5 and not domain.is_paper
-    for overrides in (["domain.curriculum=0.5"], ["domain=wide", "domain.curriculum=1.5"]):
+    for overrides in (["domain=paper", "domain.curriculum=0.5"],
+                      ["domain=wide", "domain.curriculum=1.5"]):
         with pytest.raises(ConfigError) as info:
             validate(compose_cfg(*overrides))
         assert str(info.value).startswith("domain.curriculum=") and "\n" not in str(info.value)

@@ -114,7 +114,8 @@ class DomainBodyConf:
 @dataclass
 class DomainConf:
     """What varies per episode in training (``wam.envs.domain.Domain``; units and reasons in
-    ``conf/domain/*.yaml``). ``paper``: the paper's protocol (placement and wave phase only)."""
+    ``conf/domain/*.yaml``). The schema's values are ``paper``'s: the paper's protocol (placement
+    and wave phase only); the recipe (``conf/config.yaml``) sets a 0.50 m square."""
 
     name: str = "paper"
     body: DomainBodyConf = field(default_factory=DomainBodyConf)
@@ -131,6 +132,7 @@ class DomainConf:
     drift_duration: float = 1.0
     drift_steps: list[int] = field(default_factory=lambda: [2, 6])
     curriculum: float = 0.0
+    noise: list[float] | None = None
 
 
 LR_SCHEDULES = ("constant", "linear")
@@ -145,8 +147,9 @@ same numbers (``tests/test_run.py``), so the run's identity does not depend on i
 
 @dataclass
 class AlgoConf:
-    """RecurrentPPO settings. ``fast`` (default) is tuned for this machine; ``paper`` maps the
-    paper's per-episode schedule (see ``conf/algo/paper.yaml``)."""
+    """RecurrentPPO settings. The schema's values are ``fast``'s (tuned for this machine);
+    ``perceive`` (the recipe's, ``conf/config.yaml``) adds standardised observations and a critic
+    of its own; ``paper`` maps the paper's per-episode schedule (see ``conf/algo/*.yaml``)."""
 
     name: str = "fast"
     n_envs: int = 8
@@ -253,13 +256,15 @@ def domain_of(cfg: DictConfig) -> Domain:
     _check(domain.curriculum == 0.0 or not (domain.is_paper and domain.square is None),
            "domain.curriculum", domain.curriculum, "0 for a domain that randomises nothing "
            "beyond the paper's protocol (a curriculum widens a domain's ranges from the paper's)")
+    _check(domain.noise is None or float(cfg.noise.sigma) == 0.0, "noise.sigma", cfg.noise.sigma,
+           "0 when domain.noise draws the noise per episode (one of the two sets it)")
     return domain
 
 
 ADDED_KEYS = {"env.laplacian_graph": "step", "algo.lr_schedule": "constant",
               "algo.obs_norm": "none", "algo.critic": "shared", "algo.memory": "lstm",
               "domain.name": "paper", "env.water": "anchor", "env.action": "delta",
-              "domain.curriculum": 0.0}
+              "domain.curriculum": 0.0, "domain.noise": None}
 """Keys added to the schema after runs were first made, with the value those older runs used
 implicitly (which need not be today's default)."""
 

@@ -33,6 +33,9 @@ RECORD_KEYS = ("offset_x", "offset_y", "phase", "dz", "yaw", "roll", "pitch", "a
 DIFFICULTY_KEY = "difficulty"
 """The record's curriculum difficulty (``HoldingEnv.set_difficulty``), recorded only by an env
 whose domain has a curriculum (so the logs of every other run keep their columns)."""
+NOISE_KEY = "noise_sigma"
+"""The record's perception noise σ (m) of the episode, recorded only by an env whose domain draws
+it (``Domain.noise``), for the same reason."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +59,9 @@ class Domain:
         drift_steps: first and last env step (0-based) after whose arm move the drift may come.
         curriculum: the fraction of the training episodes over which the ranges widen linearly
             from the paper's protocol to their full width (``at``); 0: no curriculum.
+        noise: perception noise σ (m) on the humanoid's skeleton points, drawn once per
+            episode (instead of the env's fixed ``noise_sigma``): a policy that meets every
+            noise level in training learns how far to trust what it sees.
     """
 
     name: str = "paper"
@@ -73,13 +79,14 @@ class Domain:
     drift_duration: float = 1.0
     drift_steps: tuple[int, int] = (2, 6)
     curriculum: float = 0.0
+    noise: Range | None = None
 
     def validate(self, max_steps: int) -> None:
         """Raise ``ValueError`` naming the first bad range and what is allowed."""
         ranges: dict[str, Range | None] = {f"body.{k}": v for k, v in self.body.items()}
         ranges.update(dz=self.dz, yaw=self.yaw, roll=self.roll, pitch=self.pitch,
                       amplitude=self.amplitude, period=self.period,
-                      drift_distance=self.drift_distance)
+                      drift_distance=self.drift_distance, noise=self.noise)
         for key, r in ranges.items():
             if r is None:
                 continue
@@ -95,6 +102,8 @@ class Domain:
         if self.amplitude is not None and not 0.0 <= self.amplitude[0] <= self.amplitude[1] <= 0.5:
             raise ValueError(f"domain.amplitude={list(self.amplitude)!r}; "
                              f"allowed: within [0, 0.5] m")
+        if self.noise is not None and not 0.0 <= self.noise[0] <= self.noise[1] <= 1.0:
+            raise ValueError(f"domain.noise={list(self.noise)!r}; allowed: within [0, 1] m")
         if self.period is not None and not self.period[0] > 0.0:
             raise ValueError(f"domain.period={list(self.period)!r}; allowed: periods > 0 s")
         if not 0.0 <= self.drift_prob <= 1.0:
@@ -170,7 +179,8 @@ class Domain:
             self, body={k: r for k, r in shrunk_body.items() if r is not None},
             square=new_square, dz=shrink(self.dz, 0.0), yaw=shrink(self.yaw, 0.0),
             roll=roll, pitch=pitch, amplitude=shrink(self.amplitude, motion.amplitude),
-            period=shrink(self.period, motion.period), drift_prob=d * self.drift_prob)
+            period=shrink(self.period, motion.period), drift_prob=d * self.drift_prob,
+            noise=shrink(self.noise, 0.0))
 
 
 @dataclass(frozen=True)
@@ -183,6 +193,8 @@ class EpisodeDraw:
     condition: EpisodeCondition
     drift: Drift | None
     record: dict[str, float]
+    noise: float | None = None
+    """The episode's perception noise σ (m); ``None``: the env's own."""
 
 
 def _uniform(rng: np.random.Generator, r: Range | None, default: float) -> float:
@@ -206,7 +218,8 @@ def sample(domain: Domain, rng: np.random.Generator, body: HumanoidParams, squar
         motion: the env's motion (its values are kept where the domain has no range).
 
     Returns:
-        The draw; ``record`` has every key of ``RECORD_KEYS``.
+        The draw; ``record`` has every key of ``RECORD_KEYS`` (and ``NOISE_KEY`` when the
+        domain draws the noise).
     """
     half = (square if domain.square is None else domain.square) / 2
     offset = rng.uniform(-half, half, size=2)
@@ -243,7 +256,11 @@ def sample(domain: Domain, rng: np.random.Generator, body: HumanoidParams, squar
         "drift_dx": drift.dx if drift else 0.0, "drift_dy": drift.dy if drift else 0.0,
     }
     record.update({f"body_{k}": float(getattr(drawn_body, k)) for k in BODY_KEYS})
-    return EpisodeDraw(drawn_body, offset, phase, condition, drift, record)
+    noise = None
+    if domain.noise is not None:  # drawn last: every other draw stays as without it
+        noise = _uniform(rng, domain.noise, 0.0)
+        record[NOISE_KEY] = noise
+    return EpisodeDraw(drawn_body, offset, phase, condition, drift, record, noise)
 
 
 def _fit_torso(body: HumanoidParams) -> HumanoidParams:

@@ -159,6 +159,8 @@ class HoldingEnv(gym.Env):
         self._t = 0
         self._linking = 0.0
         self._last_obs: dict[str, np.ndarray] | None = None
+        self._episode_sigma = self.noise_sigma
+        """The perception noise σ of the current episode (the domain's draw or ``noise_sigma``)."""
 
     # --- geometry --------------------------------------------------------------------------
     def _reference_height(self) -> float:
@@ -174,8 +176,9 @@ class HoldingEnv(gym.Env):
     def _observe(self, true_rep: representation.Representation, robot: dict[str, np.ndarray],
                  human: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         rep = true_rep
-        if self.noise_sigma > 0.0:
-            noisy = {k: v + self.np_random.normal(0.0, self.noise_sigma, v.shape)
+        sigma = self._episode_sigma
+        if sigma > 0.0:
+            noisy = {k: v + self.np_random.normal(0.0, sigma, v.shape)
                      for k, v in human.items()}
             rep = self.build(robot, noisy)
         return self.policy_io.observe(rep)
@@ -226,6 +229,7 @@ class HoldingEnv(gym.Env):
             self._scene_body = draw.body
         self.scene.reset(self.start_qpos, offset, draw.phase, draw.condition)
         self._drift = draw.drift
+        self._episode_sigma = self.noise_sigma if draw.noise is None else draw.noise
         self._record = dict(draw.record, offset_x=float(offset[0]), offset_y=float(offset[1]))
         if self.domain.curriculum > 0.0:
             self._record[DIFFICULTY_KEY] = self.difficulty

@@ -100,8 +100,9 @@ class PolicyIO:
         scenario: ``upright`` or ``horizontal`` (chooses the representation builder).
         obs: observation mode ``wl``, ``w`` or ``pos``.
         action_scale: radians of target change per unit action (``delta`` actions).
-        laplacian_graph: ``step`` (the Delaunay graph of the current points at every step) or
-            ``episode`` (the graph of the episode's first observation, kept until ``reset``).
+        laplacian_graph: ``kernel`` (every pair, Gaussian weights: smooth in the scene),
+            ``step`` (the Delaunay graph of the current points at every step) or ``episode``
+            (the graph of the episode's first observation, kept until ``reset``).
         action: ``delta`` (targets relative to the measured joint angles) or ``absolute``
             (targets relative to the episode's first measured joint angles, kept until
             ``reset``); see ``ACTIONS``.
@@ -145,7 +146,8 @@ class PolicyIO:
         """
         if self.laplacian_graph == "episode" and graph is None:
             graph = rep.graph()
-        return representation.observation(rep, self.obs_mode, graph), graph
+        return representation.observation(rep, self.obs_mode, graph,
+                                          self.laplacian_graph), graph
 
     def observe(self, rep: representation.Representation) -> dict[str, np.ndarray]:
         """The observation of ``rep`` at the current step; keeps the episode's graph.

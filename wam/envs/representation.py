@@ -11,7 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wam.topology import delaunay_edges, laplacian_coordinates, writhe_matrix
+from wam.topology import (
+    delaunay_edges,
+    kernel_laplacian_coordinates,
+    laplacian_coordinates,
+    writhe_matrix,
+)
 
 HALF = 5  # segments in the upper (first) and lower (last) half of a humanoid curve
 
@@ -93,18 +98,36 @@ def _assemble(writhe: np.ndarray, blocks: dict[str, np.ndarray],
 
 BUILDERS = {"upright": upright, "horizontal": horizontal}
 OBS_MODES = {"wl": ("writhe", "laplacian"), "w": ("writhe",), "pos": ("positions",)}
-GRAPHS = ("step", "episode")
-"""When the Laplacian graph is built: ``step`` = Delaunay graph of the current points at every
-step; ``episode`` = Delaunay graph of an episode's first observation, kept for its steps."""
+GRAPHS = ("kernel", "step", "episode")
+"""The graph of the Laplacian coordinates: ``kernel`` = every pair of points, Gaussian weights of
+bandwidth ``KERNEL_BANDWIDTH`` (smooth in the scene: no ties, the recipe's default);
+``step`` = Delaunay graph of the current points at every step (the paper's); ``episode`` =
+Delaunay graph of an episode's first observation, kept for its steps."""
+KERNEL_BANDWIDTH = 0.30
+"""Bandwidth ``h`` (m) of the ``kernel`` graph. Chosen to match the paper's Delaunay graph on
+upright scenes (200 observations of random actions): with h = 0.30 m the coordinates have the
+Delaunay ones' typical size (median |δ| 0.068 against 0.061 m) and correlate with them at
+0.81 (0.48 at 0.15 m, 0.86 at 0.40 m); the Delaunay edges' median length is 0.53 m."""
 
 
-def observation(rep: Representation, mode: str,
-                edges: np.ndarray | None = None) -> dict[str, np.ndarray]:
-    """The policy's observation (float32) of a representation in obs mode ``wl``/``w``/``pos``,
-    the Laplacian on ``edges`` (default: the current Delaunay graph): the one place that decides
-    what each mode sees (the env and ``wam.deploy`` use it)."""
-    parts = {"writhe": lambda: rep.writhe, "laplacian": lambda: rep.laplacian(edges),
-             "positions": lambda: rep.points}
+def observation(rep: Representation, mode: str, edges: np.ndarray | None = None,
+                graph: str = "step") -> dict[str, np.ndarray]:
+    """The policy's observation (float32) of a representation in obs mode ``wl``/``w``/``pos``:
+    the one place that decides what each mode sees (the env and ``wam.deploy`` use it).
+
+    Args:
+        rep: the representation of this step's curves.
+        mode: a key of ``OBS_MODES``.
+        edges: the Laplacian graph (``episode`` graphs); ``None``: the current Delaunay graph.
+        graph: one of ``GRAPHS``; ``kernel`` ignores ``edges``.
+    """
+    if graph == "kernel":
+        def lap() -> np.ndarray:
+            return kernel_laplacian_coordinates(rep.points, KERNEL_BANDWIDTH)
+    else:
+        def lap() -> np.ndarray:
+            return rep.laplacian(edges)
+    parts = {"writhe": lambda: rep.writhe, "laplacian": lap, "positions": lambda: rep.points}
     return {key: parts[key]().astype(np.float32) for key in OBS_MODES[mode]}
 
 

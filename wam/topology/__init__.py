@@ -14,6 +14,9 @@ Public API:
     ``laplacian_coordinates(points, edges=None)``
         ``δ_i = p_i − Σ_j α_ij p_j`` with inverse-distance weights over graph neighbours (Delaunay
         edges by default), shape ``(N, 3)``.
+    ``kernel_laplacian_coordinates(points, bandwidth)``
+        The same offsets on the complete graph with Gaussian weights of bandwidth ``h``: smooth
+        in the points (no graph ties), shape ``(N, 3)``.
 
 Conventions:
     * Sign: a right-handed Hopf link has ``linking = +1``: ring A counter-clockwise in the xy-plane
@@ -35,7 +38,12 @@ Conventions:
       ``WAM_TOPOLOGY_BACKEND=numpy|numba|auto`` (read on first use) forces one. Both agree to 1e-12.
 """
 
-from wam.topology.laplacian import delaunay_edges, laplacian_coordinates
+from wam.topology.laplacian import (
+    delaunay_edges,
+    kernel_laplacian_coordinates,
+    laplacian_coordinates,
+)
 from wam.topology.writhe import gli, linking, writhe_matrix
 
-__all__ = ["gli", "writhe_matrix", "linking", "delaunay_edges", "laplacian_coordinates"]
+__all__ = ["gli", "writhe_matrix", "linking", "delaunay_edges", "laplacian_coordinates",
+           "kernel_laplacian_coordinates"]

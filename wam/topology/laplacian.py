@@ -16,6 +16,13 @@ their principal affine subspace (SVD) and triangulate in 2-D, or chain them alon
 1-D, then attach the duplicates as above. Zero-length edges
 (shorter than ``1e-12`` times the longest edge) carry no weight; a point without any other
 neighbour gets ``δ = 0``.
+
+``kernel_laplacian_coordinates`` is the tie-free variant: every pair of points is an edge,
+weighted by a Gaussian of its length, ``α_ij ∝ exp(−|p_i − p_j|² / (2h²))``. The weights are a
+smooth function of the points, so the coordinates are too: a last-bit change of a point changes
+them by a last bit, where it can flip an edge of a Delaunay graph on a tie (coplanar, evenly
+spaced skeleton points put the graph on exact ties). ``h`` plays the part of the Delaunay
+graph's locality: points much farther than ``h`` weigh nothing.
 """
 
 from __future__ import annotations
@@ -24,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import Delaunay, QhullError, cKDTree
 
-__all__ = ["delaunay_edges", "laplacian_coordinates"]
+__all__ = ["delaunay_edges", "kernel_laplacian_coordinates", "laplacian_coordinates"]
 
 RANK_TOL = 1e-9
 """Singular values below this fraction of the largest one count as zero (affine rank)."""
@@ -215,3 +222,31 @@ def laplacian_coordinates(
     total = acc[3][:, None]
     np.divide(acc[:3].T, total, out=delta, where=total > 0.0)
     return delta
+
+
+def kernel_laplacian_coordinates(points: ArrayLike, bandwidth: float) -> NDArray[np.float64]:
+    """Laplacian coordinates ``δ`` ``(N, 3)`` on the complete graph with Gaussian weights.
+
+    ``δ_i = Σ_j α_ij (p_i − p_j)`` with ``α_ij = exp(−|p_i − p_j|²/(2h²)) / Σ_k exp(...)``
+    over ``j, k ≠ i`` (``h`` = ``bandwidth``, metres): smooth in the points, so free of the
+    Delaunay graph's ties (module docstring). Translation invariant (only differences), rotates
+    with the points; a single point gets ``δ = 0``.
+
+    Raises:
+        ValueError: bad points, or ``bandwidth`` not a finite number > 0.
+    """
+    pts = _as_points(points)
+    if not (np.isfinite(bandwidth) and bandwidth > 0.0):
+        raise ValueError(f"bandwidth={bandwidth!r} must be a finite number > 0 (metres)")
+    n = pts.shape[0]
+    if n < 2:
+        return np.zeros((n, 3))
+    diff = pts[:, None, :] - pts[None, :, :]  # p_i - p_j
+    dist2 = np.einsum("ijk,ijk->ij", diff, diff)
+    # Shift by each row's nearest other point so the largest weight is 1 (no underflow of a
+    # whole row when every other point is far beyond h); the shift cancels in α.
+    np.fill_diagonal(dist2, np.inf)
+    scaled = (dist2 - dist2.min(axis=1, keepdims=True)) / (-2.0 * bandwidth * bandwidth)
+    weight = np.exp(scaled)  # the diagonal: exp(-inf) = 0
+    total = weight.sum(axis=1, keepdims=True)
+    return np.einsum("ij,ijk->ik", weight, diff) / total
