@@ -31,3 +31,33 @@ def test_changed_outputs_keep_the_commit_clean_changed_code_does_not(tmp_path: P
 
 def test_outside_a_checkout_the_commit_is_unknown(tmp_path: Path) -> None:
     assert git_commit(tmp_path) == "unknown"
+
+
+def test_cpu_names_the_model_and_instruction_set(monkeypatch, tmp_path) -> None:
+    """``cpu()`` reads the model and the SIMD extensions from /proc/cpuinfo, keeping only
+    ``SIMD_FLAGS`` in their order."""
+    from wam import provenance
+
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nmodel name\t: Test CPU 9000\n"
+                    "flags\t\t: fpu avx2 sse2 avx512f ht fma\n\nprocessor\t: 1\n"
+                    "model name\t: other\nflags\t\t: sse2\n")
+    real_path = provenance.Path
+    monkeypatch.setattr(provenance, "Path",
+                        lambda p: info if p == "/proc/cpuinfo" else real_path(p))
+    out = provenance.cpu()
+    assert out["model"] == "Test CPU 9000"
+    assert out["simd"] == "sse2 avx2 fma avx512f"
+    assert out["arch"]
+
+
+def test_cpu_without_cpuinfo_says_unknown(monkeypatch, tmp_path) -> None:
+    from wam import provenance
+
+    missing = tmp_path / "absent"
+    real_path = provenance.Path
+    monkeypatch.setattr(provenance, "Path",
+                        lambda p: missing if p == "/proc/cpuinfo" else real_path(p))
+    monkeypatch.setattr(provenance.platform, "processor", lambda: "")
+    out = provenance.cpu()
+    assert out["model"] == "unknown" and out["simd"] == "unknown"

@@ -88,6 +88,45 @@ def machine() -> str:
     return f"{platform.node()} {platform.machine()} {cores} cores, Python {python}"
 
 
+SIMD_FLAGS = ("sse2", "sse4_2", "avx", "avx2", "fma", "avx512f", "avx512bw", "avx512vl",
+              "avx512_vnni", "amx_tile", "neon", "asimd", "sve")
+"""The instruction-set extensions that change which kernels numpy, MuJoCo and torch run (and so
+the last bits of a sum): recorded when the CPU has them."""
+
+
+def _cpuinfo() -> tuple[str, set[str]]:
+    """The CPU model name and feature flags from ``/proc/cpuinfo`` (Linux; empty elsewhere)."""
+    model, flags = "", set()
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return model, flags
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        key = key.strip().lower()
+        if key in ("model name", "hardware", "cpu model") and not model:
+            model = value.strip()
+        elif key in ("flags", "features") and not flags:
+            flags = set(value.split())
+    return model, flags
+
+
+def cpu() -> dict[str, str]:
+    """The CPU a run's numbers were computed on: model, architecture, the SIMD extensions it
+    has (``SIMD_FLAGS``) and the kernels torch dispatches to (``torch`` capability), so that two
+    runs that differ in the last bits can be told apart by their machines."""
+    model, flags = _cpuinfo()
+    out = {"model": model or platform.processor() or "unknown", "arch": platform.machine(),
+           "simd": " ".join(f for f in SIMD_FLAGS if f in flags) or "unknown"}
+    try:
+        import torch
+
+        out["torch_capability"] = str(torch.backends.cpu.get_cpu_capability())
+    except (ImportError, AttributeError):
+        pass
+    return out
+
+
 def versions() -> dict[str, str]:
     """Installed versions of the packages that decide the numbers."""
     out = {}

@@ -35,7 +35,7 @@ from wam.cli import run_checked
 from wam.config import Config, ConfigError, register_configs, validate
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_path, atomic_write_json, atomic_write_text
-from wam.provenance import git_commit, machine, versions
+from wam.provenance import cpu, git_commit, machine, versions
 from wam.runs.folders import read_config
 from wam.runs.identity import CONFIG_FILE, config_hash, config_text, run_dir_of
 from wam.runs.lock import BUSY_EXIT, RunBusyError, run_lock
@@ -211,7 +211,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
         "final_eval_episodes": len(records), "wall_time_s": round(train_wall, 2),
         "eval_wall_time_s": round(time.perf_counter() - t0, 2),
         "command": " ".join(["python -m wam.run", *sys.argv[1:]]),
-        "git_commit": git_commit(), "machine": machine(), "versions": versions(),
+        "git_commit": git_commit(), "machine": machine(), "cpu": cpu(), "versions": versions(),
         "resumed_at_episodes": resumed_at,
     }
     atomic_write_json(summary_path, summary)
