@@ -152,13 +152,14 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
     torch.set_num_threads(int(cfg.train.torch_threads))
     venv = make_vec_env(kwargs, cfg.algo.n_envs, seed * 100_003 + done, cfg.algo.vec_env)
     curriculum = float(cfg.domain.curriculum)
+    noise = cfg.domain.noise is not None
     if curriculum > 0.0:  # before the first reset (learn's), which draws the first episodes
         venv.env_method("set_difficulty",
                         curriculum_difficulty(done, cfg.train.episodes, curriculum))
     if resume:
         model = load_model(cfg, resume[0], venv, str(run_dir / "tb"), optimizer=True,
                            num_timesteps=checkpoint_timesteps(resume[1]))
-        for name, fields in (("episodes.csv", episode_fields(curriculum > 0.0)),
+        for name, fields in (("episodes.csv", episode_fields(curriculum > 0.0, noise)),
                              ("online_eval.csv", EVAL_FIELDS)):
             truncate_csv(run_dir / name, fields, done)
         print(f"resuming {run_dir} from episode {done}")
@@ -175,7 +176,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
     monitor = TrainingMonitor(
         run_dir, cfg.train.episodes, done, cfg.train.checkpoint_every, cfg.train.eval_every,
         online_eval if cfg.train.eval_episodes > 0 else None, wall_offset, stop,
-        cfg.train.progress, curriculum, resumed_at)
+        cfg.train.progress, curriculum, resumed_at, noise)
     remaining = (cfg.train.episodes - done) * cfg.env.max_steps
     try:
         if remaining > 0:

@@ -87,6 +87,8 @@ def test_without_a_curriculum_the_envs_are_left_alone(tmp_path: Path) -> None:
 def test_episodes_csv_gets_a_difficulty_column_with_a_curriculum_only() -> None:
     assert episode_fields() == EPISODE_FIELDS and "difficulty" not in EPISODE_FIELDS
     assert episode_fields(True) == [*EPISODE_FIELDS, "difficulty"]
+    assert episode_fields(False, True) == [*EPISODE_FIELDS, "noise_sigma"]
+    assert episode_fields(True, True) == [*EPISODE_FIELDS, "noise_sigma", "difficulty"]
 
 
 def test_checkpoints_keep_the_episodes_the_run_was_resumed_at(tmp_path: Path) -> None:

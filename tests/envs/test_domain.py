@@ -269,3 +269,42 @@ def test_difficulty_zero_env_reproduces_the_paper_env() -> None:
         np.testing.assert_array_equal(oa[k], ob[k])
     a.close()
     b.close()
+
+
+def test_noise_is_drawn_per_episode_last_and_recorded() -> None:
+    """``Domain.noise`` draws σ once per episode after every other draw (so the other draws stay
+    as without it), records it as ``noise_sigma`` and refuses a range outside [0, 1] m."""
+    from wam.envs.domain import NOISE_KEY, Domain, sample
+    from wam.sim.humanoid import PRESETS
+    from wam.sim.motion import MotionParams
+
+    body, motion = PRESETS["standard"], MotionParams()
+    plain = sample(Domain(), np.random.default_rng(5), body, 0.4, motion)
+    noisy = sample(Domain(noise=(0.1, 0.3)), np.random.default_rng(5), body, 0.4, motion)
+    assert NOISE_KEY not in plain.record and plain.noise is None
+    assert noisy.noise is not None and 0.1 <= noisy.noise <= 0.3
+    assert noisy.record[NOISE_KEY] == noisy.noise
+    np.testing.assert_array_equal(noisy.offset, plain.offset)
+    assert noisy.phase == plain.phase
+    sigmas = {sample(Domain(noise=(0.0, 0.3)), np.random.default_rng(s), body, 0.4, motion).noise
+              for s in range(20)}
+    assert len(sigmas) == 20
+    for bad in ((-0.1, 0.2), (0.2, 0.1), (0.0, 1.5)):
+        with pytest.raises(ValueError, match="domain.noise"):
+            Domain(noise=bad).validate(10)
+
+
+def test_env_applies_the_episode_noise() -> None:
+    """An env whose domain draws σ perturbs its observation by that σ: a [0, 0] range sees what
+    the noiseless env sees, a [0.3, 0.3] range does not."""
+    from wam.envs.domain import Domain
+    from wam.envs.holding import HoldingEnv
+
+    clean = HoldingEnv(scenario="upright", obs="pos").reset(seed=3)[0]["positions"]
+    zero = HoldingEnv(scenario="upright", obs="pos",
+                      domain=Domain(noise=(0.0, 0.0))).reset(seed=3)[0]["positions"]
+    noisy_env = HoldingEnv(scenario="upright", obs="pos", domain=Domain(noise=(0.3, 0.3)))
+    noisy, info = noisy_env.reset(seed=3)
+    np.testing.assert_array_equal(zero, clean)
+    assert info["domain"]["noise_sigma"] == 0.3
+    assert np.abs(noisy["positions"] - clean).max() > 0.05

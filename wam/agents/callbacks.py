@@ -71,6 +71,7 @@ class TrainingMonitor(BaseCallback):
         should_stop: polled every step; True stops training after a checkpoint.
         progress: show a progress bar.
         curriculum: ``domain.curriculum`` (0: none; the envs' difficulty is left alone).
+        noise: the domain draws the perception noise per episode (``domain.noise``; logged).
         resumed_at: the episodes at which the run was resumed, this start included (written
             into every checkpoint's ``state.json``).
     """
@@ -79,7 +80,8 @@ class TrainingMonitor(BaseCallback):
                  checkpoint_every: int, eval_every: int,
                  online_eval: Callable[[], tuple[float, float, int]] | None,
                  wall_offset: float, should_stop: Callable[[], bool], progress: bool,
-                 curriculum: float = 0.0, resumed_at: Sequence[int] = ()) -> None:
+                 curriculum: float = 0.0, resumed_at: Sequence[int] = (),
+                 noise: bool = False) -> None:
         super().__init__()
         self.resumed_at = list(resumed_at)
         self.run_dir = run_dir
@@ -97,6 +99,7 @@ class TrainingMonitor(BaseCallback):
         self.rollout_start_episodes = start_episode
         self.rollout_start_timesteps = 0
         self.curriculum = curriculum
+        self.noise = noise
         self.difficulty: float | None = None
 
     # --- lifecycle ---------------------------------------------------------------------------
@@ -104,7 +107,7 @@ class TrainingMonitor(BaseCallback):
         self.t0 = time.perf_counter()
         n = self.training_env.num_envs
         self.ep_reward, self.ep_len = np.zeros(n), np.zeros(n, dtype=int)
-        self.episodes_file = self._open("episodes.csv", episode_fields(self.curriculum > 0.0))
+        self.episodes_file = self._open("episodes.csv", episode_fields(self.curriculum > 0.0, self.noise))
         self.eval_file = self._open("online_eval.csv", EVAL_FIELDS)
         self.bar = tqdm(total=self.total_episodes, initial=self.episodes, unit="ep",
                         disable=not self.show_progress, dynamic_ncols=True)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from wam.envs.domain import DIFFICULTY_KEY
+from wam.envs.domain import DIFFICULTY_KEY, NOISE_KEY
 from wam.envs.domain import RECORD_KEYS as DOMAIN_RECORD_KEYS
 from wam.files import atomic_path
 
@@ -21,17 +21,20 @@ EPISODE_FIELDS = [*OUTCOME_FIELDS, *DOMAIN_RECORD_KEYS]
 domain drew (``wam.envs.domain``; runs made before these existed lack them)."""
 
 
-def episode_fields(curriculum: bool = False) -> list[str]:
+def episode_fields(curriculum: bool = False, noise: bool = False) -> list[str]:
     """The columns of a run's ``episodes.csv``.
 
     Args:
         curriculum: the run has a curriculum (``domain.curriculum > 0``): its episodes record
             their difficulty, the last column.
+        noise: the run's domain draws the perception noise per episode (``domain.noise``): its
+            episodes record their σ (``noise_sigma``), before the difficulty.
 
     Returns:
-        ``EPISODE_FIELDS``, plus ``difficulty`` with a curriculum.
+        ``EPISODE_FIELDS``, plus ``noise_sigma`` and ``difficulty`` where they apply.
     """
-    return [*EPISODE_FIELDS, DIFFICULTY_KEY] if curriculum else list(EPISODE_FIELDS)
+    return [*EPISODE_FIELDS, *([NOISE_KEY] if noise else []),
+            *([DIFFICULTY_KEY] if curriculum else [])]
 
 
 EVAL_FIELDS = ["episode", "linking", "success_rate", "n"]
