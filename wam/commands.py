@@ -62,8 +62,14 @@ COMMANDS = (
             "a trained policy as a JSON-lines controller (joint angles + skeleton in)"),
     Command("python -m wam.deploy export", "wam.deploy.export", "argparse",
             "a trained policy's actor as one ONNX file for onnxruntime"),
+    Command("python -m wam.analysis.placement_edges", "wam.analysis.placement_edges",
+            "argparse", "success by the person's final placement (grid, --table2); --reach X"),
+    Command("python -m wam.analysis.diagnosis", "wam.analysis.diagnosis", "argparse",
+            "the diagnosis runs' switches and perception gaps (docs/diagnosis.md)"),
+    Command("python -m wam.analysis.compare_runs", "wam.analysis.compare_runs", "argparse",
+            "two runs roots side by side: success, Γ, MuJoCo, first differing episode"),
 )
-"""Every command, experiments first."""
+"""Every command, experiments first, the analyses last."""
 
 
 class ArgumentParser(argparse.ArgumentParser):

@@ -1,19 +1,14 @@
-"""``tools/compare_runs.py``: the same runs under two roots, episode by episode."""
+"""``python -m wam.analysis.compare_runs``: the same runs under two roots, episode by episode."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
-from types import ModuleType
 
 import pandas as pd
 import pytest
-from conftest import load_tool
 
-
-@pytest.fixture(scope="module")
-def tool() -> ModuleType:
-    return load_tool("compare_runs")
+from wam.analysis import compare_runs as tool
 
 
 def _run(root: Path, rel: str, rewards: list[float], success: float, mujoco: str) -> None:
@@ -26,14 +21,14 @@ def _run(root: Path, rel: str, rewards: list[float], success: float, mujoco: str
         "success_rate": success, "final_linking_mean": 1.5, "versions": {"mujoco": mujoco}}))
 
 
-def test_first_difference_ignores_the_wall_time(tool: ModuleType) -> None:
+def test_first_difference_ignores_the_wall_time() -> None:
     a = pd.DataFrame({"episode": [1, 2, 3], "r": [0.5, 0.25, 1.0], "wall_time": [1, 2, 3]})
     assert tool.first_difference(a, a.assign(wall_time=[9, 9, 9])) is None
     assert tool.first_difference(a, a.assign(r=[0.5, 0.25, 1.0 + 1e-15])) == 3
     assert tool.first_difference(a, a.iloc[:2]) is None  # common episodes only
 
 
-def test_main_tables_the_runs_of_both_roots(tool: ModuleType, tmp_path: Path,
+def test_main_tables_the_runs_of_both_roots(tmp_path: Path,
                                             capsys: pytest.CaptureFixture[str]) -> None:
     left, right = tmp_path / "published", tmp_path / "retrained"
     _run(left, "e/a/seed=0", [1.0, 2.0], 0.9, "4.0.1")
@@ -48,4 +43,4 @@ def test_main_tables_the_runs_of_both_roots(tool: ModuleType, tmp_path: Path,
                       "episode 2 |")
     assert out[3].endswith("| 4.2.0 / 4.2.0 | identical |")
     assert tool.main([str(left), str(tmp_path / "empty")]) == 2
-    assert "no complete run below both" in capsys.readouterr().err
+    assert "error: no complete run below both" in capsys.readouterr().err

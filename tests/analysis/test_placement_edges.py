@@ -1,24 +1,18 @@
-"""``tools/placement_edges.py``: success by the final placement, from a run's grid episodes."""
+"""``python -m wam.analysis.placement_edges``: success by the final placement of episodes."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from types import ModuleType
 
 import pandas as pd
 import pytest
-from conftest import load_tool
 from omegaconf import OmegaConf
 
+from wam.analysis import placement_edges as tool
 from wam.config import Config
 
 
-@pytest.fixture(scope="module")
-def tool() -> ModuleType:
-    return load_tool("placement_edges")
-
-
-def test_banded_pools_by_offset_plus_drift(tool: ModuleType) -> None:
+def test_banded_pools_by_offset_plus_drift() -> None:
     frame = pd.DataFrame({"offset_x": [0.0, 0.2, 0.2, -0.3], "drift_dx": [0.0, 0.1, -0.15, 0.0],
                           "success": [1, 0, 1, 0]})
     out = tool.banded(frame)
@@ -47,7 +41,7 @@ def _run(folder: Path, obs: str, draws: bool = True) -> Path:
     return folder
 
 
-def test_main_joins_the_replayed_draws(tool: ModuleType, tmp_path: Path,
+def test_main_joins_the_replayed_draws(tmp_path: Path,
                                        capsys: pytest.CaptureFixture[str]) -> None:
     _run(tmp_path / "a" / "seed=0", "wl")
     _run(tmp_path / "b" / "seed=0", "pos")  # another mode: not counted
@@ -65,7 +59,7 @@ def test_main_joins_the_replayed_draws(tool: ModuleType, tmp_path: Path,
 
 
 def test_main_without_recorded_training_draws_shows_the_grid_only(
-        tool: ModuleType, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     _run(tmp_path / "a" / "seed=0", "wl", draws=False)  # e.g. a run of the paper's domain
     assert tool.main([str(tmp_path), "--conditions", "e_drift"]) == 0
     out = capsys.readouterr().out
@@ -73,14 +67,16 @@ def test_main_without_recorded_training_draws_shows_the_grid_only(
 
 
 def test_main_refuses_unknown_conditions_and_empty_roots(
-        tool: ModuleType, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert tool.main([str(tmp_path), "--conditions", "e_nowhere"]) == 2
-    assert "--conditions e_nowhere: not in default.yaml; allowed: i_body" in capsys.readouterr().err
+    assert "error: --conditions e_nowhere: not in default.yaml; allowed: i_body" in \
+        capsys.readouterr().err
     assert tool.main([str(tmp_path)]) == 2
-    assert "no complete wl run with eval/generalization.csv" in capsys.readouterr().err
+    assert f"error: {tmp_path} holds no complete wl run with eval/generalization.csv" in \
+        capsys.readouterr().err
 
 
-def test_reach_along_x_searches_from_the_scripted_hold(tool: ModuleType) -> None:
+def test_reach_along_x_searches_from_the_scripted_hold() -> None:
     out = tool.reach_along_x([0.0, 0.45], maxiter=2)
     assert list(out["x"]) == [0.0, 0.45]
     centre, far = out.iloc[0], out.iloc[1]
@@ -89,7 +85,7 @@ def test_reach_along_x_searches_from_the_scripted_hold(tool: ModuleType) -> None
     assert (out["penetration_mm"] >= 0).all()
 
 
-def test_table2_joins_each_episode_with_its_placement(tool: ModuleType, tmp_path: Path,
+def test_table2_joins_each_episode_with_its_placement(tmp_path: Path,
                                                       capsys: pytest.CaptureFixture[str]) -> None:
     """``--table2``: success.csv's episodes (held exactly when placed more than 10 cm away from
     the robot here) land in their own placement bands, one column per condition, and the σ = 0
@@ -130,4 +126,4 @@ def test_table2_joins_each_episode_with_its_placement(tool: ModuleType, tmp_path
     assert 0 < held < 4                               # both kinds among the four
     assert f"held 1.80 ({held}), failed 1.00 ({4 - held})" in out
     assert tool.main([str(tmp_path / "a" / "seed=0" / "eval"), "--table2"]) == 2
-    assert "no complete wl run with eval/success.csv" in capsys.readouterr().err
+    assert "holds no complete wl run with eval/success.csv" in capsys.readouterr().err

@@ -1,6 +1,6 @@
 """Do two runs roots hold the same runs? (docs/reproducibility.md)
 
-    python tools/compare_runs.py reports/runs runs      # published against retrained
+    python -m wam.analysis.compare_runs reports/runs runs   # published against retrained
 
 For every complete run present below both roots at the same relative path (the path holds the
 config's hash, so the same config and seed): the final success and mean final Γ of each, the
@@ -10,12 +10,13 @@ column but the wall time, or from which episode they differ. A Markdown table on
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 
 import pandas as pd
+
+from wam.commands import ArgumentParser
 
 IGNORED = ("wall_time",)
 """Columns of ``episodes.csv`` that differ between identical runs (the machine's timing)."""
@@ -53,13 +54,23 @@ def compare(left: Path, right: Path) -> pd.DataFrame:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    """Print the table of the runs below both roots (see the module docstring).
+
+    Args:
+        argv: the arguments (default ``sys.argv[1:]``).
+
+    Returns:
+        The exit code: 0, or 2 for a bad argument or no run below both roots.
+    """
+    parser = ArgumentParser(prog="python -m wam.analysis.compare_runs",
+                            description=__doc__.split("\n")[0])
     parser.add_argument("left", type=Path)
     parser.add_argument("right", type=Path)
     args = parser.parse_args(argv)
     table = compare(args.left, args.right)
     if table.empty:
-        print(f"no complete run below both {args.left} and {args.right}", file=sys.stderr)
+        print(f"error: no complete run below both {args.left} and {args.right}; give two runs "
+              "roots that hold the same config folders", file=sys.stderr)
         return 2
     print("| run | success (%) | final Γ | MuJoCo | episodes.csv |\n|---|---|---|---|---|")
     for r in table.itertuples():

@@ -1,6 +1,6 @@
 """Table of the diagnosis runs (docs/diagnosis.md): what each switch does to the use of perception.
 
-    python tools/diagnosis.py runs            # every run below runs/ whose experiment starts diag_
+    python -m wam.analysis.diagnosis runs     # every run below runs/ whose experiment starts diag_
 
 For every complete run with ``eval/generalization.csv`` (``python -m wam.evaluate
 "run_dir='RUN'" protocols=[generalization] generalization=drift``): its switches (the config
@@ -11,13 +11,13 @@ training (mean of the last 10 % of updates, from the run's TensorBoard log).
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import pandas as pd
 from omegaconf import OmegaConf
 
+from wam.commands import ArgumentParser
 from wam.config import Config, load_run_config
 from wam.generalization import summarise
 
@@ -92,13 +92,23 @@ def markdown(frame: pd.DataFrame) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Print the markdown table of the diagnosis runs below ``runs``."""
-    parser = argparse.ArgumentParser(description=__doc__)
+    """Print the markdown table of the diagnosis runs below ``runs``.
+
+    Args:
+        argv: the arguments (default ``sys.argv[1:]``).
+
+    Returns:
+        The exit code: 0, or 2 for a bad argument or a folder without diagnosis runs.
+    """
+    parser = ArgumentParser(prog="python -m wam.analysis.diagnosis",
+                            description=__doc__.split("\n")[0])
     parser.add_argument("runs", type=Path)
     args = parser.parse_args(argv)
     frame = table(args.runs)
     if frame.empty:
-        print(f"error: runs={args.runs} holds no evaluated diag_* run", file=sys.stderr)
+        print(f"error: runs={args.runs} holds no evaluated diag_* run; give a folder of runs "
+              "whose experiment starts with diag_, evaluated with protocols=[generalization]",
+              file=sys.stderr)
         return 2
     print(markdown(frame))
     return 0

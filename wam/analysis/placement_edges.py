@@ -1,9 +1,9 @@
 """Where episodes fail: success by where the person ends up (docs/extrapolation.md).
 
-    python tools/placement_edges.py reports/runs/wide --obs wl     # the drift conditions
-    python tools/placement_edges.py reports/runs/wide --obs wl --conditions e_drift e_far
-    python tools/placement_edges.py reports/runs/ablation --obs wl --table2   # Table II
-    python tools/placement_edges.py --reach -0.3 0.25 0.3     # is there a hold at x = ... m?
+    python -m wam.analysis.placement_edges reports/runs/wide --obs wl     # the drift conditions
+    python -m wam.analysis.placement_edges reports/runs/wide --obs wl --conditions e_drift e_far
+    python -m wam.analysis.placement_edges reports/runs/ablation --obs wl --table2   # Table II
+    python -m wam.analysis.placement_edges --reach -0.3 0.25 0.3   # a hold at x = ... m?
 
 For every complete run below the folder that has ``eval/generalization.csv`` and the given
 observation mode: the closed-loop episodes of each condition joined with what the domain drew
@@ -27,18 +27,18 @@ person. About 20 s per offset.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
+from wam.commands import ArgumentParser
 from wam.config import load_run_config
 from wam.envs.domain import Domain
 from wam.generalization import GRID_SEED, episode_draws, load_grid
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GRID = ROOT / "conf" / "generalization" / "default.yaml"
 BANDS = (-1.0, -0.25, -0.20, -0.15, -0.10, 0.10, 0.15, 0.20, 0.25, 1.0)
 """Edges of the final-x bands, m (the paper's square is ±0.20 m, `wide`'s ±0.25 m)."""
@@ -160,7 +160,16 @@ def reach_along_x(offsets: list[float], maxiter: int | None = None) -> pd.DataFr
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    """Print the table the arguments ask for (see the module docstring).
+
+    Args:
+        argv: the arguments (default ``sys.argv[1:]``).
+
+    Returns:
+        The exit code: 0, or 2 for a bad argument or a folder without such runs.
+    """
+    parser = ArgumentParser(prog="python -m wam.analysis.placement_edges",
+                            description=__doc__.split("\n")[0])
     parser.add_argument("root", type=Path, nargs="?")
     parser.add_argument("--obs", default="wl")
     parser.add_argument("--conditions", nargs="*", default=None,
@@ -181,8 +190,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.table2:
         runs = runs_with(args.root, args.obs, "success.csv")
         if not runs:
-            print(f"no complete {args.obs} run with eval/success.csv below {args.root}",
-                  file=sys.stderr)
+            print(f"error: {args.root} holds no complete {args.obs} run with eval/success.csv; "
+                  "give a folder of runs evaluated with protocols=[success]", file=sys.stderr)
             return 2
         print(f"{len(runs)} runs ({args.obs}) below {args.root}; Table II: success % (episodes) "
               "by the placement along x, m (+: away from the robot)\n")
@@ -195,13 +204,14 @@ def main(argv: list[str] | None = None) -> int:
     names = args.conditions or [n for n, c in grid.items() if c.domain.drift_prob > 0.0]
     unknown = [n for n in names if n not in grid]
     if unknown:
-        print(f"--conditions {' '.join(unknown)}: not in {GRID.name}; allowed: "
+        print(f"error: --conditions {' '.join(unknown)}: not in {GRID.name}; allowed: "
               f"{', '.join(grid)}", file=sys.stderr)
         return 2
     runs = runs_with(args.root, args.obs)
     if not runs:
-        print(f"no complete {args.obs} run with eval/generalization.csv below {args.root}",
-              file=sys.stderr)
+        print(f"error: {args.root} holds no complete {args.obs} run with "
+              "eval/generalization.csv; give a folder of runs evaluated with "
+              "protocols=[generalization]", file=sys.stderr)
         return 2
     columns: dict[str, pd.DataFrame] = {}
     for name in names:
