@@ -7,7 +7,8 @@ not timed), then, in a second run with the same seed and actions, the split of e
 * physics   -- time inside ``scene.move_arms`` (the joint controller and MuJoCo),
 * curves    -- ``scene.robot_curves`` + ``scene.humanoid_curves``,
 * writhe    -- the representation builder (Writhe matrix, linking; no Laplacian),
-* laplacian -- ``rep.laplacian()`` (Delaunay graph and Laplacian coordinates),
+* laplacian -- ``rep.laplacian()`` (the graph and the Laplacian coordinates: the recipe's
+  ``kernel`` graph and the paper's per-step Delaunay graph, each scenario with both),
 * other     -- the rest of ``step`` (reward, info, contact summary, casts),
 
 plus the mean number of MuJoCo substeps per step and the fraction of steps whose controller
@@ -108,10 +109,10 @@ def instrument(env: HoldingEnv, timer: StepTimer) -> None:
     class TimedRepresentation(Representation):
         """A representation whose ``laplacian`` reports its wall time."""
 
-        def laplacian(self, edges: np.ndarray | None = None) -> np.ndarray:
+        def laplacian(self, edges: np.ndarray | None = None, graph: str = "step") -> np.ndarray:
             start = time.perf_counter()
             try:
-                return super().laplacian(edges)
+                return super().laplacian(edges, graph)
             finally:
                 timer.add("laplacian", time.perf_counter() - start)
 
@@ -159,11 +160,11 @@ def ms(seconds: float) -> str:
     return f"{1e3 * seconds:7.3f}"
 
 
-def bench(scenario: str, steps: int, seed: int) -> None:
+def bench(scenario: str, steps: int, seed: int, graph: str = "step") -> None:
     """Benchmark one scenario (``wl`` observations) and print its figures."""
     actions = np.random.default_rng(seed).uniform(-1.0, 1.0, (steps, 14))
-    plain = play(HoldingEnv(scenario=scenario, obs="wl"), actions, seed)
-    env = HoldingEnv(scenario=scenario, obs="wl")
+    plain = play(HoldingEnv(scenario=scenario, obs="wl", laplacian_graph=graph), actions, seed)
+    env = HoldingEnv(scenario=scenario, obs="wl", laplacian_graph=graph)
     timer = StepTimer()
     instrument(env, timer)
     play(env, actions, seed, timer)
@@ -171,7 +172,7 @@ def bench(scenario: str, steps: int, seed: int) -> None:
     median = statistics.median(plain)
     p90 = float(np.percentile(plain, 90))
     verdict = "meets" if 1e3 * median <= GOAL_MS else "misses"
-    print(f"\n{scenario} wl: {steps} steps, action_scale {env.action_scale}")
+    print(f"\n{scenario} wl, {graph} graph: {steps} steps, action_scale {env.action_scale}")
     print(f"  env step        median {ms(median)} ms   mean {ms(statistics.fmean(plain))} ms"
           f"   p90 {ms(p90)} ms   ({verdict} the {GOAL_MS:.0f} ms goal)")
     mean_total = statistics.fmean(s["total"] for s in timer.steps)
@@ -211,7 +212,8 @@ def run(iterations: int = 600, seed: int = 0) -> None:
     print(f"bench_env: {iterations} random-action steps per scenario, seed {seed},"
           f" 1-min load average {load:.1f}")
     for scenario in ("upright", "horizontal"):
-        bench(scenario, iterations, seed)
+        for graph in ("kernel", "step"):  # the recipe's tie-free graph, the paper's Delaunay
+            bench(scenario, iterations, seed, graph)
 
 
 def main(argv: Sequence[str] | None = None) -> None:

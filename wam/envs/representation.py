@@ -45,9 +45,12 @@ class Representation:
     linking: float
     points: np.ndarray
 
-    def laplacian(self, edges: np.ndarray | None = None) -> np.ndarray:
-        """Laplacian coordinates of the landmark points on ``edges`` (default: their own
-        Delaunay graph)."""
+    def laplacian(self, edges: np.ndarray | None = None, graph: str = "step") -> np.ndarray:
+        """Laplacian coordinates of the landmark points: on the ``kernel`` graph (``graph``,
+        see ``GRAPHS``; ``edges`` unused), else on ``edges`` (default: their own Delaunay
+        graph)."""
+        if graph == "kernel":
+            return kernel_laplacian_coordinates(self.points, KERNEL_BANDWIDTH)
         return laplacian_coordinates(self.points, edges)
 
     def graph(self) -> np.ndarray:
@@ -121,13 +124,8 @@ def observation(rep: Representation, mode: str, edges: np.ndarray | None = None,
         edges: the Laplacian graph (``episode`` graphs); ``None``: the current Delaunay graph.
         graph: one of ``GRAPHS``; ``kernel`` ignores ``edges``.
     """
-    if graph == "kernel":
-        def lap() -> np.ndarray:
-            return kernel_laplacian_coordinates(rep.points, KERNEL_BANDWIDTH)
-    else:
-        def lap() -> np.ndarray:
-            return rep.laplacian(edges)
-    parts = {"writhe": lambda: rep.writhe, "laplacian": lap, "positions": lambda: rep.points}
+    parts = {"writhe": lambda: rep.writhe, "laplacian": lambda: rep.laplacian(edges, graph),
+             "positions": lambda: rep.points}
     return {key: parts[key]().astype(np.float32) for key in OBS_MODES[mode]}
 
 
