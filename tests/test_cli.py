@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING
 
 import pytest
 
-from wam.cli import CommandLineError, EvalConf, TransportConf, _variants, precheck
-from wam.config import Config, register_configs, validate
+from wam.cli import CommandLineError, _variants, precheck
+from wam.config import Config, EvalConf, TransportConf, register_configs, validate
 
 if TYPE_CHECKING:
     from conftest import Cli
@@ -117,7 +117,7 @@ def test_good_command_lines_pass_the_precheck(argv: list[str], monkeypatch) -> N
 
 
 def test_precheck_of_evaluate_and_transport_schemas() -> None:
-    from wam.cli import register_schemas
+    from wam.config import register_schemas
 
     register_schemas()
     precheck(["run_dir=x", "episodes=3", "sigmas=[0.0,0.1]"], "evaluate", EvalConf)

@@ -4,11 +4,12 @@ Hydra reports a bad group option (``obs=foo``) or a type error (``train.episodes
 several lines, and accepts a new key (``+algo.lr=0``) that nothing reads. ``precheck``
 composes the command line itself, exactly as Hydra will (same search path, ``--config-dir``,
 ``--config-name``; each value of a ``-m`` sweep on its own), before Hydra's main runs: any
-composition error, any key outside the typed schema, and (for ``wam.run``) any value
-``validate`` refuses becomes ``error: KEY=VALUE ...; allowed: ...`` on stderr and exit code 2.
+composition error, any key outside the typed schema, and any value the command's ``validate``
+(``wam.config``: ``validate``, ``validate_eval``, ``validate_transport``) refuses becomes
+``error: KEY=VALUE ...; allowed: ...`` on stderr and exit code 2.
 
-Also the typed schemas of ``wam.evaluate`` and ``wam.transport`` (``EvalConf``,
-``TransportConf``), registered as ``evaluate_schema`` and ``transport_schema``.
+The schemas it checks against and their ``validate`` functions live in ``wam.config`` (the one
+home of every schema); this module imports nothing of ``wam``.
 """
 
 from __future__ import annotations
@@ -17,93 +18,13 @@ import os
 import re
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
-
-
-@dataclass
-class GeneralizationConf:
-    """The generalisation grid (``conf/generalization/*.yaml``; ``wam.generalization``):
-    episodes per condition, control episodes (0: closed loop only) and the conditions, each a
-    ``kind`` plus domain keys (checked by ``wam.generalization.load_grid``)."""
-
-    episodes: int = 100
-    control_episodes: int = 50
-    controls: bool = True
-    conditions: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass
-class EvalConf:
-    """``python -m wam.evaluate`` (see ``conf/evaluate.yaml``)."""
-
-    run_dir: str | None = None
-    protocols: list[str] = field(default_factory=lambda: ["success", "floating", "noise",
-                                                          "pictures"])
-    batches: int = 5
-    episodes: int = 100
-    sigmas: list[float] = field(default_factory=lambda: [0.0, 0.1, 0.2, 0.3])
-    n_envs: int = 8
-    vec_env: str = "subproc"
-    generalization: GeneralizationConf = field(default_factory=GeneralizationConf)
-
-
-@dataclass
-class TransportConf:
-    """``python -m wam.transport`` (see ``conf/transport.yaml``). ``bodies`` stays untyped so
-    ``bodies=slim`` is accepted for ``[slim]``."""
-
-    run_dir: str | None = None
-    task: str = "drag"
-    bodies: Any = field(default_factory=lambda: ["standard", "slim", "stout"])
-    episodes: int = 50
-    lift_self_support: float = 0.5
-    lift_gravcomp: float = 0.0
-    lift_squeeze: float = 0.25
-    hold_keeping: bool = True
-    water: str | None = None
-    frames: bool = True
-    video: bool = False
-
-
-def validate_eval(ecfg: DictConfig) -> None:
-    """Ranges of ``EvalConf`` (``ValueError`` with one line)."""
-    from wam.evaluate import PROTOCOLS
-
-    bad = [p for p in ecfg.protocols if p not in PROTOCOLS]
-    if bad:
-        raise ValueError(f"protocols={bad[0]!r} is not known; allowed: {', '.join(PROTOCOLS)}")
-    for key in ("batches", "episodes", "n_envs"):
-        if ecfg[key] < 1:
-            raise ValueError(f"{key}={ecfg[key]} is not allowed; allowed: an integer >= 1")
-    from wam.config import VEC_ENVS
-
-    if ecfg.vec_env not in VEC_ENVS:
-        raise ValueError(f"vec_env={ecfg.vec_env!r} is not known; allowed: {', '.join(VEC_ENVS)}")
-    for s in ecfg.sigmas:
-        if not 0.0 <= s <= 1.0:
-            raise ValueError(f"sigmas={s} is not allowed; allowed: 0 <= sigma <= 1 (m)")
-    g = ecfg.generalization
-    if g.episodes < 1 or not 0 <= g.control_episodes <= g.episodes:
-        raise ValueError(f"generalization.control_episodes={g.control_episodes} is not allowed; "
-                         f"allowed: 0 <= control_episodes <= episodes = {g.episodes} (>= 1)")
-    from wam.generalization import load_grid
-
-    load_grid(g.conditions)
-
-
-def register_schemas() -> None:
-    """Store ``EvalConf`` and ``TransportConf`` as ``evaluate_schema`` / ``transport_schema``."""
-    store = ConfigStore.instance()
-    store.store(name="evaluate_schema", node=EvalConf)
-    store.store(name="transport_schema", node=TransportConf)
 
 
 class CommandLineError(ValueError):

@@ -5,7 +5,7 @@ Each command keeps its own module and its ``python -m wam.<name>`` spelling (the
 commands); this table is where they are listed, with the one convention each kind follows:
 
 - ``hydra``: experiments, whose every setting is a key of a typed config tree (``conf/``,
-  schemas in ``wam/config.py`` and ``wam/cli.py``): ``key=value`` overrides, ``-m`` sweeps,
+  schemas in ``wam/config/``): ``key=value`` overrides, ``-m`` sweeps,
   ``--config-dir sweeps --config-name <preset>``; a bad override is one line and exit code 2
   (``wam.cli.run_checked``).
 - ``argparse``: tools with a few options and no config tree (Hydra would add nothing):

@@ -41,17 +41,18 @@ from wam.agents.factory import fresh_draws, fresh_episodes
 from wam.agents.manifest import resolve_policy
 from wam.agents.rollout import deterministic_episode
 from wam.agents.storage import PolicyFileError, load_run_policy
-from wam.cli import EvalConf, register_schemas, run_checked, validate_eval
+from wam.cli import run_checked
+from wam.config import EVAL_PROTOCOLS, EvalConf, load_grid, register_schemas, validate_eval
 from wam.envs.domain import RECORD_KEYS, Domain
 from wam.envs.holding import HoldingEnv
 from wam.files import atomic_write_bytes, atomic_write_json, atomic_write_text
-from wam.generalization import generalization_protocol, load_grid, reachable
+from wam.generalization import generalization_protocol, reachable
 from wam.provenance import eval_calls, git_commit, machine
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
 from wam.sim.water import WATER_MODES
 
-PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization", "video", "water")
+PROTOCOLS = EVAL_PROTOCOLS
 SUCCESS_SEED, NOISE_SEED, PICTURE_SEED = 2_000_000, 3_000_000, 4_000_000
 
 register_schemas()

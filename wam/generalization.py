@@ -18,56 +18,25 @@ pose that does (``wam.reach``), so a condition no hold can pass is visible as su
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import pandas as pd
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 
 from wam.agents.factory import env_kwargs, fresh_draws, fresh_episodes
-from wam.envs.domain import RECORD_KEYS, Domain, from_dict
+from wam.config.evaluation import GRID_KINDS, Condition
+from wam.config.evaluation import load_grid as load_grid  # the grid's schema, re-exported
+from wam.envs.domain import RECORD_KEYS
 from wam.reach import condition_env, fixed_offset, scripted_linking
 from wam.sim.humanoid import make_params
 from wam.sim.motion import MotionParams
 
 GRID_SEED = 5_000_000
-KINDS = ("training", "interpolation", "extrapolation")
+KINDS = GRID_KINDS
+"""The conditions' kinds (``wam.config.GRID_KINDS``: the grid's schema and ``load_grid``)."""
 COLUMNS = ["condition", "kind", "feed", "episode", "final_linking", "success"]
 REACHABLE_COLUMNS = ["condition", "kind", "scripted_linking"]
-
-
-@dataclass(frozen=True)
-class Condition:
-    """One grid condition: its name, ``interpolation``/``extrapolation`` and its domain."""
-
-    name: str
-    kind: str
-    domain: Domain
-
-
-def load_grid(node: DictConfig | dict[str, Any]) -> dict[str, Condition]:
-    """The conditions of a grid config (``conditions: {name: {kind, **domain keys}}``).
-
-    Raises:
-        ValueError: naming a condition with an unknown kind or a bad domain key/range.
-    """
-    values = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
-    assert isinstance(values, dict)
-    grid: dict[str, Condition] = {}
-    for key, spec in values.items():
-        name, spec = str(key), dict(spec)
-        kind = spec.pop("kind", None)
-        if kind not in KINDS:
-            raise ValueError(f"generalization.conditions.{name}.kind={kind!r}; allowed: "
-                             f"{', '.join(KINDS)}")
-        try:
-            domain = from_dict({"name": name, **spec})
-            domain.validate(10)
-        except ValueError as err:
-            raise ValueError(f"generalization.conditions.{name}: {err}") from None
-        grid[name] = Condition(name, kind, domain)
-    return grid
 
 
 def condition_kwargs(cfg: DictConfig, condition: Condition) -> dict[str, Any]:

@@ -22,8 +22,9 @@ fraction of Γ-successful holds that also hold physically and the point-biserial
 final Γ_U with holding. ``video=true`` also records the first body's first episode (hold,
 release, transport) as ``eval/videos/<stem>.mp4`` and a looping ``.gif`` (``wam.video``).
 
-This module is the command line only (the options' checks and the summary printed); the
-protocol is ``wam.transport_protocol`` and the scene ``wam.sim.transport_scene``.
+This module is the command line only (the summary printed); the options' schema and checks are
+``wam.config`` (``TransportConf``, ``validate_transport``), the protocol
+``wam.transport_protocol`` and the scene ``wam.sim.transport_scene``.
 """
 
 from __future__ import annotations
@@ -35,17 +36,17 @@ from typing import NoReturn
 import hydra
 from omegaconf import DictConfig
 
-from wam.cli import TransportConf, register_schemas, run_checked
-from wam.sim.humanoid import PRESETS
-from wam.transport_protocol import TransportSettings, summarize, transport_run
+from wam.cli import run_checked
+from wam.config import (
+    TransportConf,
+    TransportSettings,
+    body_list,
+    register_schemas,
+    validate_transport,
+)
+from wam.transport_protocol import summarize, transport_run
 
 register_schemas()
-
-
-def body_list(tcfg: DictConfig) -> list[str]:
-    """``tcfg.bodies`` as a list of names (``bodies=slim`` is accepted for ``[slim]``)."""
-    bodies = tcfg.bodies
-    return [str(bodies)] if isinstance(bodies, str) else [str(b) for b in bodies]
 
 
 def _fail(message: str) -> NoReturn:
@@ -60,18 +61,13 @@ def settings_of(tcfg: DictConfig) -> TransportSettings:
         tcfg: the composed ``conf/transport.yaml``.
 
     Returns:
-        The transport settings (the bodies, ``video`` and ``run_dir`` are checked too).
+        The transport settings (``wam.config.validate_transport``: the bodies and ``video``
+        are checked too).
     """
     try:
-        settings = TransportSettings.from_conf(tcfg)
+        return validate_transport(tcfg)
     except ValueError as err:
         _fail(str(err))
-    bad = [b for b in body_list(tcfg) if b not in PRESETS]
-    if bad:
-        _fail(f"bodies={bad[0]!r} is not a preset; allowed: {', '.join(PRESETS)}")
-    if not isinstance(tcfg.get("video", False), bool):
-        _fail(f"video={tcfg.video!r} is not allowed; allowed: true, false")
-    return settings
 
 
 @hydra.main(config_path="../conf", config_name="transport", version_base="1.3")
@@ -109,4 +105,4 @@ def main(tcfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    run_checked(main, "transport", TransportConf)
+    run_checked(main, "transport", TransportConf, validate_transport)

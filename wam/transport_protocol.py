@@ -9,7 +9,8 @@ motion, controller and placement, so the hold is the one the policy was trained 
 
 ``transport_run`` writes ``<run_dir>/eval/transport.csv`` (columns ``CSV_COLUMNS``; rows of
 other tasks and of lifts at other self-supports are kept), the displacement plot
-``eval/<stem>.png`` and the first episode's frames ``eval/<stem>_frames.png`` (``output_stem``;
+``eval/<stem>.png`` and the first episode's frames ``eval/<stem>_frames.png``
+(``wam.config.output_stem``;
 drawn by ``wam.transport_pictures``).
 The command line is ``python -m wam.transport`` (``wam/transport.py``); the scene and its
 physics are ``wam.sim.transport_scene``.
@@ -17,16 +18,15 @@ physics are ``wam.sim.transport_scene``.
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
+from wam.config.evaluation import TransportSettings
 from wam.files import atomic_write_text
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
@@ -41,14 +41,7 @@ from wam.sim.transport_moves import (
     release,
     retreat,
 )
-from wam.sim.transport_scene import (
-    LIFT_SELF_SUPPORT,
-    LIFT_SQUEEZE,
-    TASKS,
-    TransportScene,
-    check_lift_shares,
-)
-from wam.sim.water import WATER_MODES
+from wam.sim.transport_scene import TransportScene
 from wam.transport_pictures import FRAME_TIMES, FrameGrabber, plot_traces, stitch_frames
 
 if TYPE_CHECKING:  # torch and the env: imported when a transport runs, not for the columns
@@ -70,75 +63,6 @@ LEGACY_COLUMNS = (CSV_COLUMNS[:-4], CSV_COLUMNS[:-3], CSV_COLUMNS[:-1])
 """The columns of ``transport.csv`` files written before ``self_support``, before the cradle's
 columns, and before ``water`` were recorded."""
 TRANSPORT_SEED = 5_000_000
-
-
-@dataclass(frozen=True)
-class TransportSettings:
-    """What one transport protocol does with each body (``conf/transport.yaml``'s keys).
-
-    Attributes:
-        task: ``drag`` (slide the robot 1 m backwards through the water) or ``lift`` (raise
-            its torso 0.15 m with the person seated under normal gravity); see ``TASKS``.
-        episodes: holds (and transports) per body, >= 1.
-        lift_self_support: lift only, share of its weight the person carries on its legs.
-        lift_gravcomp: lift only, share of the weight compensated on top (a probe).
-        lift_squeeze: lift only, with ``hold_keeping``, share of the hold's pressing the arms
-            keep after release, in [0, 1].
-        hold_keeping: at release the arms hold where they are (targets = measured angles)
-            instead of keeping the policy's last targets, which usually lie inside the body.
-        water: the water model of the hold and the transport (``wam.sim.water``); ``None``:
-            the run's own (``env.water``). ``cradle`` needs ``buoyant``.
-
-    Raises:
-        ValueError: one line naming the bad key, its value and what is allowed.
-    """
-
-    task: str = "drag"
-    episodes: int = 50
-    lift_self_support: float = LIFT_SELF_SUPPORT
-    lift_gravcomp: float = 0.0
-    lift_squeeze: float = LIFT_SQUEEZE
-    hold_keeping: bool = True
-    water: str | None = None
-
-    def __post_init__(self) -> None:
-        if self.task not in TASKS:
-            raise ValueError(f"task={self.task!r} is not known; allowed: {', '.join(TASKS)}")
-        if self.water is not None and self.water not in WATER_MODES:
-            raise ValueError(f"water={self.water!r} is not known; allowed: "
-                             f"{', '.join(WATER_MODES)} (or null: the run's own)")
-        if isinstance(self.episodes, bool) or not (isinstance(self.episodes, int)
-                                                   and self.episodes >= 1):
-            raise ValueError(f"episodes={self.episodes!r} must be an integer >= 1")
-        check_lift_shares(self.lift_gravcomp, self.lift_self_support)
-        if not 0.0 <= self.lift_squeeze <= 1.0:
-            raise ValueError(f"lift_squeeze={self.lift_squeeze!r} out of range; allowed [0, 1]")
-
-    @classmethod
-    def from_conf(cls, tcfg: DictConfig) -> TransportSettings:
-        """The settings of a ``python -m wam.transport`` config (checked).
-
-        Args:
-            tcfg: the composed ``conf/transport.yaml``.
-
-        Returns:
-            The settings, with ``episodes`` as given (not coerced, so a float is refused).
-        """
-        return cls(task=str(tcfg.task), episodes=tcfg.episodes,
-                   lift_self_support=float(tcfg.lift_self_support),
-                   lift_gravcomp=float(tcfg.lift_gravcomp),
-                   lift_squeeze=float(tcfg.lift_squeeze), hold_keeping=bool(tcfg.hold_keeping),
-                   water=None if tcfg.get("water") is None else str(tcfg.water))
-
-    @property
-    def stem(self) -> str:
-        """Name stem of the plot and frames of this protocol (``output_stem``)."""
-        return output_stem(self.task, self.lift_self_support, self.water)
-
-    @property
-    def self_support(self) -> float:
-        """The ``self_support`` recorded in the CSV: the lift's share, NaN for a drag."""
-        return self.lift_self_support if self.task == "lift" else np.nan
 
 
 def _hold(env: HoldingEnv, model: RecurrentPPO, seed: int) -> dict[str, Any]:
@@ -276,29 +200,6 @@ def summarize(frame: pd.DataFrame) -> list[str]:
     return lines
 
 
-def output_stem(task: str, self_support: float = LIFT_SELF_SUPPORT,
-                water: str | None = None) -> str:
-    """Name stem of a run's plot and frames.
-
-    Args:
-        task: the transport task.
-        self_support: a lift's self-support.
-        water: the water override (``None``: the run's own).
-
-    Returns:
-        ``transport_<task>`` for a drag and a lift at the default ``LIFT_SELF_SUPPORT``; a lift
-        at another self-support gets ``-full`` (0, full weight) or ``-ss<percent>``, and a drag
-        or lift in ``water=buoyant`` gets ``-buoyant``, so that none replaces the default
-        files (``cradle`` is always buoyant and keeps its name).
-    """
-    stem = f"transport_{task}"
-    if task == "lift" and not math.isclose(self_support, LIFT_SELF_SUPPORT):
-        stem += "-full" if self_support == 0.0 else f"-ss{100 * self_support:g}"
-    if water == "buoyant" and task != "cradle":
-        stem += "-buoyant"
-    return stem
-
-
 def _load_keys(frame: pd.DataFrame) -> list[tuple[str, float | None, str]]:
     """Per row, what a rerun replaces: the task, the water and, for a lift, the self-support
     (rounded; None when not recorded, like NaN for drag, whose rows are keyed by the task and
@@ -365,9 +266,9 @@ def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
         other tasks and loads (``write_csv``).
     """
     # Imported here (torch, stable-baselines3) so that bad arguments fail without the wait.
-    from wam.evaluate import load_run
+    from wam.agents.storage import load_run_policy
 
-    cfg, model = load_run(run_dir)
+    cfg, model = load_run_policy(run_dir)
     water = settings.water or str(cfg.env.water)
     if settings.task == "cradle" and water != "buoyant":
         given = (f"water={water} was given" if settings.water else
