@@ -1,6 +1,9 @@
-# python -m wam.evaluate "run_dir='runs/ablation/upright-standard-wl-sigma0.0/seed=0'"
+# python -m wam.evaluate run_dir=upright-paper-wl       # a shipped policy (reports/policies.json)
+# python -m wam.evaluate run_dir=runs/recipe            # every complete run below a folder
+# python -m wam.evaluate "run_dir='reports/runs/ablation/upright-standard-wl-sigma0.0-b8f3df94/seed=0'"
 # (quote a path containing '=' for Hydra's parser)
-# run_dir may be one run or a folder of runs (every run with summary.json is evaluated).
+# run_dir may be a shipped policy's name, one run or a folder of runs (every run with
+# summary.json is evaluated).
 run_dir: null
 protocols: [success, floating, noise, pictures]
 batches: 5

@@ -1,4 +1,6 @@
-# python -m wam.transport "run_dir='runs/default/upright-standard-wl-sigma0.0/seed=0'" task=drag
+# python -m wam.transport run_dir=upright-paper-wl task=drag    # a shipped policy by name
+# python -m wam.transport run_dir=horizontal-paper-wl-seed2 task=cradle water=buoyant
+# run_dir may be a shipped policy's name (reports/policies.json), one run or a folder of runs.
 # Hold a bobbing humanoid with the trained policy, release it, then transport it (see
 # wam/transport_protocol.py): drag = robot slides 1 m back through the water, lift = robot
 # torso rises 0.15 m with the person on a seat under normal gravity, cradle = torso rises 0.15 m

@@ -1,8 +1,10 @@
-# The floating humanoid (fixed, tilted, Fig. 7f): the standard-trained W+L policy, same protocol.
+# The floating humanoid (fixed, tilted, Fig. 7f): the shipped paper-protocol W+L policy
+# (upright-paper-wl, reports/policies.json), the same protocol as Table II.
 #   python -m wam.evaluate --config-dir sweeps --config-name floating
+#   python -m wam.evaluate --config-dir sweeps --config-name floating run_dir=runs/recipe  # yours
 defaults:
   - evaluate
   - _self_
 
-run_dir: runs/ablation/upright-standard-wl-sigma0.0/seed=0
+run_dir: upright-paper-wl
 protocols: [floating]
