@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 from omegaconf import OmegaConf
@@ -29,7 +30,9 @@ SHOWN = ("obs.name", "domain.name", "domain.square", "domain.curriculum", "algo.
 
 def explained_variance(run: Path) -> float:
     """Mean ``train/explained_variance`` over the last 10 % of the run's updates (NaN if none)."""
-    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+    from tensorboard.backend.event_processing.event_accumulator import (  # type: ignore[import-untyped]
+        EventAccumulator,
+    )
 
     values: list[float] = []
     for d in sorted((run / "tb").glob("*")):
@@ -43,12 +46,13 @@ def explained_variance(run: Path) -> float:
     return float(sum(tail) / len(tail))
 
 
-def switches(cfg: dict) -> str:
+def switches(cfg: dict[Any, Any]) -> str:
     """The shown keys whose value differs from the schema's default, as ``key=value``."""
     default = OmegaConf.to_container(OmegaConf.structured(Config))
     out = []
     for key in SHOWN:
-        value, ref = cfg, default
+        value: Any = cfg
+        ref: Any = default
         for part in key.split("."):
             value = (value or {}).get(part) if isinstance(value, dict) else None
             ref = (ref or {}).get(part) if isinstance(ref, dict) else None
