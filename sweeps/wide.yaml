@@ -11,6 +11,8 @@ defaults:
 experiment: wide
 train:
   episodes: 3000
+domain:
+  square: 0.50   # conf/domain/wide.yaml's, which conf/paper.yaml's `square: null` would override
 
 hydra:
   sweeper:
