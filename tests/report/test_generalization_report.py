@@ -182,7 +182,7 @@ def test_searched_holds_come_from_the_calibration(root: Path) -> None:
     assert "| c2 | extrapolation | wide | W+L | 2 | 38 ± 18 | – | – | – | – | 1.20 |" in text
     assert ("- No searched hold passes at c2 (best Γ 1.20)" in text
             and "`wide` W+L reaches 62.5 % (worst c1: 62.5 %)" in text)
-    assert "`python tools/placement_edges.py reports/runs/wide` (`docs/extrapolation.md`)" in text
+    assert "`python tools/placement_edges.py reports/runs/wide`." in text
     # a hold found everywhere (or no calibration): no such sentence
     assert "No searched hold" not in "\n".join(markdown_lines(results(root)))
     found = {"grid_reach": {"c2": {"searched": 1.8}}}

@@ -12,7 +12,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from wam.config import Config
-from wam.report import collect, results_dict
+from wam.report import collect, protocol_results, results_dict
 from wam.report.__main__ import main
 from wam.report.groups import curve_keys, names, one_policy, preference, shown
 from wam.runs.identity import group_name, run_dir_of
@@ -74,15 +74,18 @@ def test_headings_name_the_groups_and_no_false_ordering(mixed: Path, tmp_path: P
     out = tmp_path / "report"
     assert main(["--runs", str(mixed), "--out", str(out)]) == 0
     readme = (out / "README.md").read_text()
-    heading = next(line for line in readme.splitlines() if line.startswith("## Fig. 6a"))
+    heading = next(line for line in readme.splitlines() if line.startswith("## Fig. 6"))
     for run in mixed.glob("*/*/seed=0"):
         assert run.parent.name in heading
-    assert "matches the paper's ordering" not in readme
-    assert "differs from the paper's ordering" not in readme
-    assert "differ in more than the observation mode" in readme
+    res = json.loads((out / "results.json").read_text())
+    (protocol,) = res["protocols"].values()  # one group per obs, the one with most seeds
+    assert all(g.startswith("default/") for g in protocol["groups"].values())
 
 
 def test_one_comparison_keeps_obs_keys_and_orders(tmp_path: Path) -> None:
+    """Seeds that differ in nothing but the obs are paired; W+L > W > P by 0.2 on every seed is
+    an ordering reproduced (each pair's interval excludes zero); configs that differ in more
+    than the obs are never ordered."""
     root = tmp_path / "runs"
     for obs in ("wl", "w", "pos"):
         for seed in (0, 1):
@@ -90,9 +93,13 @@ def test_one_comparison_keeps_obs_keys_and_orders(tmp_path: Path) -> None:
     res = results_dict(collect(root))
     assert {k for k, v in res["training"].items() if v is not None} == {"wl", "w", "pos"}
     assert res["groups"]["comparable"] is True
-    from wam.report.sentences import reward_sentences
-
-    assert any("matches the paper's ordering" in s for s in reward_sentences(res))
+    (protocol,) = protocol_results(collect(root)).values()
+    assert protocol["ordering"]["reward"]["verdict"] == "reproduced"
+    assert protocol["ordering"]["reward"]["pairs"]["wl-w"]["mean"] == pytest.approx(0.2)
+    for seed in (0, 1, 2):  # a W config with more seeds and another budget: picked, not paired
+        write_run(root, "other", "w", seed, 24)
+    (protocol,) = protocol_results(collect(root)).values()
+    assert protocol["ordering"]["reward"]["verdict"].startswith("configs differ")
 
 
 @pytest.mark.parametrize("depth", ["", "ablation", "ablation/*", "ablation/*/seed=0"])

@@ -16,30 +16,20 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
-from wam.report import (
-    collect,
+from wam.report import collect, missing_runs, parse_seeds, results_dict, write_report
+from wam.report.__main__ import main
+from wam.report.collect import TRANSPORT_COLUMNS
+from wam.report.evalfiles import load_holds, load_matrices, transport_frames
+from wam.report.figures import (
     fig4_heatmaps,
     fig6a_reward,
     fig6b_online_eval,
     fig7_holds,
     fig8_noise,
-    load_holds,
-    load_matrices,
-    load_paper_reference,
-    missing_runs,
-    parse_seeds,
-    results_dict,
-    reward_curves,
-    smooth,
-    success_table,
-    t_interval,
-    transport_frames,
-    transport_label,
-    transport_table,
-    write_report,
 )
-from wam.report.__main__ import main
-from wam.report.collect import TRANSPORT_COLUMNS
+from wam.report.paper import load_paper_reference
+from wam.report.tables import reward_curves, smooth, success_table, t_interval
+from wam.report.transport_stats import transport_label, transport_table
 
 REPO = Path(__file__).resolve().parents[2]
 OBS = ("wl", "w", "pos")
@@ -608,6 +598,11 @@ def test_write_report(collection, paper, tmp_path: Path) -> None:
         "transport_drag_frames.png",
         "results.json",
         "README.md",
+        "generalization.md",
+        "water.md",
+        "transport.md",
+        "horizontal.md",
+        "provenance.md",
     }
     assert names == expected
     assert {p.name for p in out.iterdir()} == expected  # no temp files left behind
@@ -617,16 +612,16 @@ def test_write_report(collection, paper, tmp_path: Path) -> None:
     csv = pd.read_csv(out / "table_success.csv")
     assert list(csv["condition"]) == ["standard", "slim", "stout", "floating"]
     readme = (out / "README.md").read_text()
-    assert "## Missing or failed runs" in readme
-    section = readme.split("## Missing or failed runs")[1].split("##")[0]
+    provenance = (out / "provenance.md").read_text()
+    section = provenance.split("## Missing or failed runs")[1].split("##")[0]
     assert "upright-standard-wl-sigma0.0/seed=2" in section
     assert "upright-standard-pos-sigma0.0/seed=2" in section
-    assert "standard: 98.0 ± 4.0 % vs paper 99.0 ± 1.1 %" in readme
-    assert "horizontal: no data" in readme
-    assert "python -m wam.report --runs x" in readme and "deadbeef" in readme
-    assert "python -m wam.evaluate run=x" in readme and "150.0" in readme
+    assert "| standard | 98.0 ± 4.00 | 50 | 99.0 ± 1.10 |" in readme
+    assert "python -m wam.report --runs x" in provenance and "deadbeef" in provenance
+    assert "python -m wam.evaluate run=x" in provenance and "150.0" in provenance
+    pages = {n: (out / n).read_text() for n in expected if n.endswith(".md")}
     for png in (n for n in expected if n.endswith(".png")):
-        assert f"]({png})" in readme
+        assert any(f"]({png})" in text for text in pages.values())
         assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
     # Transport (beyond the paper).
@@ -642,34 +637,18 @@ def test_write_report(collection, paper, tmp_path: Path) -> None:
     assert list(tcsv["body"]) == ["standard", "slim", "stout", "standard", "standard"]
     assert list(tcsv["label"]) == ["drag"] * 3 + [LIFT_HALF, LIFT_FULL]
     assert list(tcsv["held_pct"]) == pytest.approx([60.0, 100.0, 0.0, 50.0, 0.0])
-    assert "## Transport after holding (beyond the paper" in readme
-    section = readme.split("## Transport after holding (beyond the paper")[1].split("\n## ")[0]
-    assert "only qualitatively" in section and "better way to show the hold" in section
+    section = (out / "transport.md").read_text()
+    assert "only as pictures" in section
     assert "| drag | standard | 5 | 80.0 | 60.0 | 75.0 | +0.76 |" in section
     assert "| drag | slim | 4 | 100.0 | 100.0 | 100.0 | n/a |" in section
     assert "| drag | stout | 2 | 0.0 | 0.0 | n/a | n/a |" in section
     assert "| lift (self-support 50 %) | standard | 4 | 50.0 | 50.0 | 50.0 | +0.51 |" in section
     assert "| lift (full weight) | standard | 3 | 66.7 | 0.0 | 0.0 | n/a |" in section
-    assert "lifts here: self-support 50 %, full weight." in section
-    drag = next(line for line in section.splitlines() if line.startswith("- drag:"))
-    assert drag.startswith(
-        "- drag: 75 % of the Γ-successful holds also held physically (standard; Γ-success 80 % "
-        "vs physical hold 60 % of 5 episodes, corr(Γ_U, held) = +0.76), 100 % (slim;"
-    )
-    assert "no hold was Γ-successful (stout;" in drag
-    lift = next(line for line in section.splitlines() if line.startswith(f"- {LIFT_HALF}:"))
-    assert lift.startswith(
-        f"- {LIFT_HALF}: the person carries 50 % of their weight on their own legs; 50 % of the "
-        "Γ-successful holds also held physically (standard;"
-    )
-    full = next(line for line in section.splitlines() if line.startswith(f"- {LIFT_FULL}:"))
-    assert full.startswith(
-        f"- {LIFT_FULL}: the person carries none of their weight, Baxter's arms carry all of it; "
-        "0 % of the Γ-successful holds also held physically (standard;"
-    )
+    assert "- drag: held given Γ-success standard 75.0 %, slim 100.0 %, stout n/a %" in section
+    assert "drag: frames of the first episode (standard body, episode 0: " in section
     assert "transport_lift" not in section  # the default lift has no frames; full weight's hidden
-    assert "ablation/upright-standard-wl-sigma0.0/seed=0" in section
-    assert "No transport data" not in readme
+    assert "ablation" in section
+    assert "No transport data" not in section
 
 
 def test_write_report_without_transport(collection, tmp_path: Path) -> None:
@@ -679,16 +658,13 @@ def test_write_report_without_transport(collection, tmp_path: Path) -> None:
         (out / stale).write_bytes(b"old")  # from an earlier report with transport data
     none = dataclasses.replace(collection, transport=collection.transport.iloc[0:0])
     names = {p.name for p in write_report(none, out, {}, expected_obs=OBS, expected_seeds=[0, 1])}
-    assert not any("transport" in n for n in names)
-    assert not any("transport" in p.name for p in out.iterdir())  # stale copies removed
+    assert not any(n.startswith(("table_transport", "transport_")) for n in names)
+    assert not any(p.name.startswith(("table_transport", "transport_"))
+                   for p in out.iterdir())  # stale copies removed
     assert json.loads((out / "results.json").read_text())["transport"] == {}
-    readme = (out / "README.md").read_text()
-    section = readme.split("## Transport after holding (beyond the paper")[1].split("\n## ")[0]
-    assert section.startswith("; no runs)\n")
-    body = [line for line in section.splitlines()[1:] if line.strip()]
+    body = [line for line in (out / "transport.md").read_text().splitlines()[1:] if line.strip()]
     assert len(body) == 1
-    assert body[0].startswith("No transport data")
-    assert "`python -m wam.transport run_dir=... task=drag`" in body[0]
+    assert body[0].startswith("No transport data: `python -m wam.transport run_dir=RUN task=drag`")
 
 
 def test_cli_empty_runs_dir_exits_2_and_writes_nothing(tmp_path: Path, capsys) -> None:
@@ -748,73 +724,12 @@ def test_cli_module_end_to_end(runs_root: Path, tmp_path: Path) -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert (out / "README.md").exists() and (out / "results.json").exists()
-    assert "--expected-seeds 0-2" in (out / "README.md").read_text()
-
-
-def test_targets_section_reports_met_and_missed() -> None:
-    """Every target appears with its verdict; a missing number says 'no data', never 'met'."""
-    from wam.report.targets import section as _targets_section
-
-    results = {"success": {"standard": {"mean": 99.5}, "slim": {"mean": 97.0}},
-               "noise": {"0.0": [0.2, 1.8]},
-               "training": {
-                   "wl": {"success_rate_mean": 0.9, "success_rate_std": 0.05,
-                          "reward_curve_mean": 2.0, "reward_curve_std": 0.5},
-                   "w": {"success_rate_mean": 0.8, "success_rate_std": 0.1,
-                         "reward_curve_mean": 2.5, "reward_curve_std": 0.25},
-                   "pos": {"success_rate_mean": 0.1, "success_rate_std": None,
-                           "reward_curve_mean": 1.0, "reward_curve_std": 0.1}}}
-    text = "\n".join(_targets_section(results))
-    assert "| success, standard (%) | ≥ 99.00 | 99.50 | met |" in text
-    assert "| success, slim (%) | ≥ 98.00 | 97.00 | missed |" in text
-    assert "| success, horizontal (%) | ≥ 95.00 | n/a | no data |" in text
-    assert "| mean final Γ_U, σ = 0 m | ≥ 1.78 | 1.80 | met |" in text
-    assert "W+L (90.0 ± 5.0 %) > W (80.0 ± 10.0 %) > P (10.0 ± n/a %) | met |" in text
-    assert "W (2.50 ± 0.25) > W+L (2.00 ± 0.50) > P (1.00 ± 0.10) | missed |" in text
-    causes = text.split("Missed targets, causes as far as found:")[1]
-    assert "- success, slim (%): " in causes and "- ablation ordering: " in causes
-    assert "success, standard" not in causes and "horizontal" not in causes  # met / no data
-
-
-def test_every_target_has_a_cause_note() -> None:
-    from wam.report.targets import FINDINGS_DIR, load_finding, load_targets
-
-    targets = load_targets()
-    assert targets.numbers and targets.orderings
-    assert set(targets.findings) == {p.name for p in FINDINGS_DIR.glob("*.md")}
-    titles = {load_finding(name)[0] for name in targets.findings}
-    assert {t.label for t in targets.numbers} | {"ablation ordering"} == titles
-
-
-def test_calibration_section_shows_both_scenarios() -> None:
-    from wam.report.readme import SECTIONS, Context
-
-    def _stage_sections(meta: dict) -> list[str]:
-        ctx = Context(None, {}, {}, (), meta)  # type: ignore[arg-type]
-        return SECTIONS["calibration"](ctx) + SECTIONS["reproduction"](ctx)
-
-    cell = {"linking_mean": 1.5, "linking_min": 1.25, "linking_max": 1.75}
-    res = {f"standard/still/{p}": cell for p in ("scripted", "zero", "random")}
-    text = "\n".join(_stage_sections({"calibration": {"results": res, "horizontal": res}}))
-    assert text.count("| standard/still | 1.50 [1.25, 1.75] | 1.50 [1.25, 1.75] |") == 2
-    assert "Upright, Γ_U:" in text and "Horizontal, Γ_H:" in text
-    upright_only = "\n".join(_stage_sections({"calibration": {"results": res}}))
-    assert "Horizontal, Γ_H:" not in upright_only
-    timed = "\n".join(_stage_sections({"reproduction": {
-        "stages": {"train wide": 600.0}, "wall_s": 5400.0, "jobs": 2, "note": "n"}}))
-    assert "| train wide | 600.0 |" in timed
-    assert "Chain wall time 90.0 min with 2 processes at a time" in timed
-    assert "within the 150-minute target" in timed
-    slow = "\n".join(_stage_sections({"reproduction": {
-        "stages": {"train wide": 600.0}, "wall_s": 9060.0, "jobs": 2, "note": "n"}}))
-    assert "Chain wall time 151.0 min" in slow and "over the 150-minute target" in slow
-    old = "\n".join(_stage_sections({"reproduction": {"stages": {"x": 1.0}, "note": "n"}}))
-    assert "| x | 1.0 |" in old and "Chain wall time" not in old
+    assert "--expected-seeds 0-2" in (out / "provenance.md").read_text()
 
 
 def test_episode_videos_are_copied_and_embedded(tmp_path: Path, paper) -> None:
     """GIFs in a run's eval/videos/ become video_<name>.gif beside README.md, embedded in the
-    videos section; a report without them says how to make them and leaves no stale GIF."""
+    videos section; a report without them has no videos section and leaves no stale GIF."""
     from wam.report.videos import episode_videos
 
     root = build_runs(tmp_path / "runs")
@@ -834,7 +749,7 @@ def test_episode_videos_are_copied_and_embedded(tmp_path: Path, paper) -> None:
         gif.unlink()
     write_report(collect(root), out, {}, expected_obs=OBS, expected_seeds=[0, 1], paper=paper)
     assert not list(out.glob("video_*.gif"))
-    assert "No episode videos" in (out / "README.md").read_text()
+    assert "## Videos" not in (out / "README.md").read_text()
 
 
 def test_episode_videos_inside_the_report_are_linked_not_copied(tmp_path: Path, paper) -> None:
@@ -847,33 +762,3 @@ def test_episode_videos_inside_the_report_are_linked_not_copied(tmp_path: Path, 
     assert not list(out.glob("video_*.gif"))
     link = "runs/ablation/upright-standard-wl-sigma0.0/seed=0/eval/videos/stout.gif"
     assert f"![stout]({link})" in (out / "README.md").read_text()
-
-
-def test_runs_table_shows_versions_off_the_pins_and_resumes(tmp_path: Path) -> None:
-    """Each run says whether it was made with the pinned versions (else which differ) and
-    where it was resumed; the sentence counts the runs made with the pins."""
-    from wam.report.collect import collect
-    from wam.report.markdown import runs_table, versions_sentence
-
-    pinned = {"mujoco": "4.2.0", "numpy": "2.4.6"}
-    made = {"a": ({"mujoco": "4.2.0", "numpy": "2.4.6"}, []),
-            "b": ({"mujoco": "4.0.1", "numpy": "2.4.6"}, [16]),
-            "c": ({"mujoco": "4.0.1", "numpy": "2.4.6"}, [])}
-    for name, (recorded, resumed) in made.items():
-        _write_run(tmp_path / name / "upright-standard-wl-sigma0.0" / "seed=0", "wl", 0)
-        path = tmp_path / name / "upright-standard-wl-sigma0.0" / "seed=0" / "summary.json"
-        summary = json.loads(path.read_text())
-        summary.update(versions=recorded, resumed_at_episodes=resumed)
-        path.write_text(json.dumps(summary))
-    collection = collect(tmp_path)
-    table = "\n".join(runs_table(collection, pinned))
-    assert "| Versions |" in table
-    rows = {line.split("`")[1].split("/")[0]: line for line in table.splitlines()[2:]}
-    assert rows["a"].endswith("| pinned |") and "resumed" not in rows["a"]
-    assert "| complete, resumed at episode 16 |" in rows["b"]
-    assert rows["b"].endswith("| mujoco 4.0.1 |") and rows["c"].endswith("| mujoco 4.0.1 |")
-    text = "\n".join(versions_sentence(collection, pinned))
-    assert text.startswith("Versions: 1 of 3 complete runs were made with the versions pinned")
-    assert "The others were made with mujoco 4.0.1 (2 runs)." in text
-    assert versions_sentence(collection, {}) == []
-    assert "| n/a |" in "\n".join(runs_table(collection, {}))

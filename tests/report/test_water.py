@@ -111,8 +111,8 @@ def test_horizontal_online_curves_and_holds(tmp_path: Path) -> None:
     (floating / "eval" / "holds.json").write_text(json.dumps({"horizontal": {"linking": 1.6}}))
     holds = water.horizontal_holds(tmp_path)  # the shipped one's, whichever water it trained in
     assert holds is not None and holds == ({"horizontal": {"linking": 1.6}}, floating / "eval")
-    lines = "\n".join(water.markdown_lines({"cradle": [{}]}, [water.FIGURES[0]]))
-    assert water.FIGURES[0] in lines and water.FIGURES[1] not in lines
+    lines = "\n".join(water.markdown_lines({"cradle": [{}]}))
+    assert "fig_horizontal" not in lines  # the horizontal figures are the horizontal page's
 
 
 def _drag_rows(body: str, held: list[int], water: str | None) -> list[dict]:

@@ -93,8 +93,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"error: --out {args.out!r} is a file; allowed: a directory (created if absent)"
         )
 
-    collection = collect(runs_root, experiment=args.experiment)
-    if not collection.runs["complete"].any():
+    everything = collect(runs_root, experiment=args.experiment, domain=None)
+    paper_domain = everything.runs["domain"] == "paper"
+    collection = collect(runs_root, experiment=args.experiment) if not paper_domain.all() \
+        else everything
+    if not everything.runs["complete"].any():
         where = f"{args.runs!r}" + (f" (experiment {args.experiment!r})" if args.experiment else "")
         return _fail(
             f"no complete runs under {where}: run `{RUN_FIRST}` (or `nox -s reproduce`) first"
@@ -115,17 +118,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         collection,
         out,
         meta,
+        everything=everything,
         expected_obs=obs,
         expected_seeds=seeds,
         scenario=args.scenario,
         body=args.body,
         sigma=sigma,
     )
-    n_missing = len(collection.runs) - int(collection.runs["complete"].sum())
-    print(
-        f"wrote {len(written)} files to {out} ({int(collection.runs['complete'].sum())} complete "
-        f"runs, {n_missing} incomplete)"
-    )
+    n_missing = len(everything.runs) - int(everything.runs["complete"].sum())
+    print(f"wrote {len(written)} files to {out} ({int(everything.runs['complete'].sum())} "
+          f"complete runs, {n_missing} incomplete)")
     return 0
 
 

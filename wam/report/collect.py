@@ -33,8 +33,10 @@ from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, lookup
 from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 from wam.transport_protocol import fill_water
 
+from .protocols import protocol_of
+
 RUN_COLUMNS = ["path", "experiment", "scenario", "body", "obs", "sigma", "seed", "group",
-               "comparison"]
+               "comparison", "protocol"]
 RUNS_COLUMNS = [
     *RUN_COLUMNS,
     "domain",
@@ -158,7 +160,7 @@ def _identity(run_dir: Path, root: Path) -> dict[str, Any]:
     """The run's place (relative to the root) and its group; the rest comes from its files."""
     return {"path": str(run_dir.relative_to(root)), "experiment": "", "scenario": None,
             "body": None, "obs": None, "sigma": math.nan, "seed": -1, "group": "",
-            "comparison": ""}
+            "comparison": "", "protocol": None}
 
 
 def _read_run(
@@ -177,6 +179,7 @@ def _read_run(
             config = yaml.safe_load(text) or {}
             row["group"], row["comparison"] = _groups_of_text(text)
             row["experiment"] = str(config.get("experiment", ""))
+            row["protocol"] = protocol_of(config)
             for key, dotted in [
                 ("scenario", "scenario.name"),
                 ("body", "body.name"),
@@ -223,8 +226,9 @@ def _read_run(
         row["resumed_at"] = [int(e) for e in summary["resumed_at_episodes"]]
 
     frames: dict[str, pd.DataFrame] = {}
-    try:
-        frames["episodes"] = _read_csv(run_dir / "episodes.csv", OUTCOME_FIELDS)
+    try:  # episodes.csv may be left out of a compact run (no training curve then)
+        if (run_dir / "episodes.csv").exists():
+            frames["episodes"] = _read_csv(run_dir / "episodes.csv", OUTCOME_FIELDS)
         if (run_dir / "online_eval.csv").exists():
             frames["online_eval"] = _read_csv(run_dir / "online_eval.csv", EVAL_FIELDS)
     except (OSError, ValueError, pd.errors.ParserError) as exc:

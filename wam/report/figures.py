@@ -56,6 +56,7 @@ STYLE: dict[RcKeyType, Any] = {
     "image.interpolation": "nearest",
 }
 GAMMA = r"$\Gamma_{\mathrm{U}}$"
+GAMMA_H = r"$\Gamma_{\mathrm{H}}$"
 
 
 @contextmanager
@@ -239,8 +240,10 @@ def fig4_heatmaps(matrices: Mapping[str, np.ndarray]) -> Figure:
     return fig
 
 
-def fig7_holds(holds_json: Mapping[str, Mapping], eval_dir: str | Path) -> Figure:
-    """Fig. 7: rendered final holds per condition, captioned with the achieved Γ_U."""
+def fig7_holds(holds_json: Mapping[str, Mapping], eval_dir: str | Path,
+               gamma: str = GAMMA) -> Figure:
+    """Fig. 7: rendered final holds per condition, captioned with the achieved Γ (``gamma``:
+    its symbol, Γ_U upright, Γ_H horizontal)."""
     if not holds_json:
         raise ValueError("fig7_holds: no holds")
     eval_dir = Path(eval_dir)
@@ -258,7 +261,7 @@ def fig7_holds(holds_json: Mapping[str, Mapping], eval_dir: str | Path) -> Figur
             else:
                 ax.text(0.5, 0.5, "image missing", ha="center", va="center", transform=ax.transAxes)
             link = entry.get("linking")
-            caption = f"{cond}, {GAMMA} = {link:.2f}" if link is not None else cond
+            caption = f"{cond}, {gamma} = {link:.2f}" if link is not None else cond
             ax.set_xlabel(caption, fontsize=7)
             ax.set_xticks([])
             ax.set_yticks([])

@@ -23,7 +23,9 @@ import yaml
 from wam.files import atomic_path
 
 from .collect import config_groups
+from .page import Context, Page
 from .tables import OBS_LABELS, SUCCESS_THRESHOLD
+from .targets import load_targets
 
 FRAME_COLUMNS = ["experiment", "group", "obs", "domain", "seed", "condition", "kind", "feed",
                  "episode", "final_linking", "success"]
@@ -169,7 +171,7 @@ def figure_png(table: pd.DataFrame) -> bytes:
     ax.set_xticks(x, conditions, rotation=45, ha="right")
     ax.set_ylabel("success (%)")
     ax.set_ylim(0, 105)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title("Generalisation grid: closed loop (bars, ± s.d. over seeds), open loop (o)")
     fig.tight_layout()
     buf = io.BytesIO()
@@ -187,11 +189,6 @@ TABLE2_CONDITIONS = ("standard", "slim", "stout", "floating")
 TABLE2_DOMAINS = ("paper", "wide")
 """Training domains whose every seed's Table II conditions are tabulated (``wide`` last: the
 targets are its)."""
-TARGET_TABLE2 = 95.0
-TARGET_EXTRAPOLATION_MEAN = 90.0
-TARGET_EXTRAPOLATION_MIN = 75.0
-TARGET_DRIFT_GAP = 20.0
-"""The issue's targets for the ``wide`` W+L policies (mean over seeds)."""
 
 
 def reachable_table(root: Path) -> pd.DataFrame:
@@ -298,7 +295,12 @@ def results(root: Path, calibration: Mapping[str, Any] | None = None) -> dict[st
 
 
 def _targets(table: pd.DataFrame, t2: pd.DataFrame) -> dict[str, Any]:
-    """The issue's targets for ``wide`` W+L, each with its value, threshold and verdict."""
+    """The targets of ``wide`` W+L (``targets.yaml`` ``generalization``), each with its value,
+    threshold and verdict."""
+    goals = load_targets()["generalization"]
+    TARGET_TABLE2, TARGET_DRIFT_GAP = goals["table2"], goals["drift_gap"]  # noqa: N806
+    TARGET_EXTRAPOLATION_MEAN = goals["extrapolation_mean"]  # noqa: N806
+    TARGET_EXTRAPOLATION_MIN = goals["extrapolation_min"]  # noqa: N806
     wl = table[(table["domain"] == "wide") & (table["obs"] == "wl")]
     t2wl = t2[t2["obs"] == "wl"].groupby("condition")["success"].agg(["mean", "count"])
     out: dict[str, Any] = {}
@@ -373,9 +375,21 @@ def _pm1(mean: float, sd: float | None) -> str:
     return f"{mean:.1f} ± {sd:.1f}" if sd is not None else f"{mean:.1f} (one seed)"
 
 
+def page(ctx: Context) -> Page:
+    """The generalisation page: ``markdown_lines`` and the figure."""
+    res = ctx.results.get("generalization") or {}
+    p = Page("generalization", "Generalisation: randomised training, the grid and its controls "
+             "(beyond the paper)", markdown_lines(res))
+    if res:
+        p.figure("fig_generalization.png", figure_png(pd.DataFrame(res["grid"])),
+                 "Closed-loop success per grid condition (bars, ± s.d. over seeds) and the "
+                 "open-loop control (o), per representation and training domain.")
+    return p
+
+
 def markdown_lines(res: dict[str, Any]) -> list[str]:
-    """The report section: the grid table, the ordering, Table II and noise of the ``wide``
-    policies and the targets (no lines when there is nothing to show)."""
+    """The page's text: the grid table, the ordering, Table II and noise of the ``wide``
+    policies and the targets (no data: how to make it)."""
     if not res:
         return ["- No run has a generalisation evaluation (`protocols=[generalization]`).", ""]
     lines = ["Success (%) per grid condition, mean ± s.d. over seeds (n = seeds; controls on the "
@@ -435,8 +449,7 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
                          f"{t['n_seeds']} | {'met' if t['met'] else 'missed'} |")
         lines += reach_sentences(res["grid"])
         lines += ["", "- Where a condition's episodes fail, by the person's placement after the "
-                  "drift, and whether any hold exists there: `python tools/placement_edges.py "
-                  "reports/runs/wide` (`docs/extrapolation.md`)."]
+                  "drift: `python tools/placement_edges.py reports/runs/wide`."]
     return [*lines, ""]
 
 

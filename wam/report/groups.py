@@ -32,15 +32,17 @@ from .tables import select_runs
 
 
 def preference(runs: pd.DataFrame) -> list[str]:
-    """The groups of complete runs, the preferred first (W+L, upright, standard, σ = 0, more
-    runs, then by name)."""
+    """The groups of complete runs, the preferred first (the paper's protocol, W+L, upright,
+    standard, σ = 0, more runs, then by name)."""
     complete = runs[runs["complete"]]
     if complete.empty:
         return []
-    per = complete.groupby("group").agg(obs=("obs", "first"), scenario=("scenario", "first"),
-                                        body=("body", "first"), sigma=("sigma", "first"),
-                                        n=("path", "count")).reset_index()
-    per["_score"] = ((per["obs"] != "wl").astype(int) * 8
+    per = complete.groupby("group", dropna=False).agg(
+        obs=("obs", "first"), scenario=("scenario", "first"), body=("body", "first"),
+        sigma=("sigma", "first"), protocol=("protocol", "first"), n=("path", "count"),
+    ).reset_index()
+    per["_score"] = ((per["protocol"] != "paper").astype(int) * 16
+                     + (per["obs"] != "wl").astype(int) * 8
                      + (per["scenario"] != "upright").astype(int) * 4
                      + (per["body"] != "standard").astype(int) * 2
                      + (~np.isclose(per["sigma"].astype(float), 0.0)).astype(int))
@@ -85,6 +87,11 @@ def curve_keys(runs: pd.DataFrame) -> dict[str, str]:
             for g, o in zip(groups["group"], groups["obs"], strict=True)}
 
 
+def _in(frame: pd.DataFrame, keys: dict[str, str]) -> pd.DataFrame:
+    """The rows of the groups in ``keys``."""
+    return frame if frame.empty else frame[frame["group"].isin(list(keys))]
+
+
 def _keyed(frame: pd.DataFrame, keys: dict[str, str]) -> pd.DataFrame:
     if frame.empty:
         return frame
@@ -108,6 +115,9 @@ def shown(collection: Collection, scenario: str = "upright", body: str = "standa
     if collection.shown_groups:
         return collection
     selected = select_runs(collection.complete_runs, scenario, body, sigma)
+    protocol = next((p for p in ("paper", "recipe") if (selected["protocol"] == p).any()), None)
+    if protocol is not None:  # the paper's figures: one protocol's curves (the paper's first)
+        selected = selected[selected["protocol"] == protocol]
     keys = curve_keys(selected)
     order = preference(collection.runs)
     success = collection.success
@@ -132,7 +142,7 @@ def shown(collection: Collection, scenario: str = "upright", body: str = "standa
         transport = transport[[by_task.get(t) == g for t, g in zip(
             transport["task"], transport["group"], strict=True)]]
     groups: dict[str, Any] = {
-        "training": {key: group for group, key in keys.items()},
+        "training": {key: group for group, key in keys.items()}, "protocol": protocol,
         "comparable": bool(selected["comparison"].nunique() <= 1),
         "success": by_condition, "noise": noise_group, "transport": by_task,
         "not_shown": sorted(set(order) - set(keys) - set(by_condition.values())
@@ -140,8 +150,9 @@ def shown(collection: Collection, scenario: str = "upright", body: str = "standa
     }
     return dataclasses.replace(
         collection,
-        episodes=_keyed(select_runs(collection.episodes, scenario, body, sigma), keys),
-        online_eval=_keyed(select_runs(collection.online_eval, scenario, body, sigma), keys),
+        episodes=_keyed(_in(select_runs(collection.episodes, scenario, body, sigma), keys), keys),
+        online_eval=_keyed(_in(select_runs(collection.online_eval, scenario, body, sigma), keys),
+                           keys),
         success=success, noise=noise, transport=transport, shown_groups=groups)
 
 

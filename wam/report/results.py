@@ -10,16 +10,19 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from .collect import Collection, missing_runs, sigma_key
 from .fmt import json_num as _num
 from .groups import shown
 from .paper import PaperReference, load_paper_reference
+from .stats import distribution, ordering_verdict, paired_difference
 from .tables import (
     CONDITIONS,
     OBS_ORDER,
     PAPER_SIGMAS,
+    SUCCESS_THRESHOLD,
     _obs_sorted,
     noise_curves,
     online_curves,
@@ -169,3 +172,100 @@ def results_dict(
         "null_means": "no data for this condition / sigma / observation type (not run or not "
         "evaluated); nothing is imputed",
     }
+
+
+TABLE2 = ("standard", "slim", "stout", "floating")
+"""The upright Table II conditions whose every seed is a claim's sample."""
+NOISE_ENDS = (0.0, 0.3)
+"""The noise levels the summary compares (the paper's smallest and largest σ)."""
+PAIRS = (("wl", "w"), ("w", "pos"), ("wl", "pos"))
+
+
+def _protocol_groups(runs: pd.DataFrame, protocol: str) -> dict[str, str]:
+    """``{obs: group}`` of a protocol's compared runs: per obs the group with most seeds (then
+    by name)."""
+    mine = runs[runs["protocol"] == protocol]
+    out: dict[str, str] = {}
+    for obs, g in mine.groupby("obs", sort=False):
+        counts = g.groupby("group")["seed"].nunique().sort_index()
+        out[str(obs)] = str(counts.idxmax())
+    return {o: out[o] for o in _obs_sorted(out)}
+
+
+def _by_seed(frame: pd.DataFrame, value: str) -> dict[int, float]:
+    return {int(s): float(v) for s, v in frame.groupby("seed")[value].mean().items()}
+
+
+def _last_online(online: pd.DataFrame) -> dict[int, float]:
+    last = online.sort_values("episode").groupby("seed").tail(1)
+    return {int(s): float(v) for s, v in zip(last["seed"], last["linking"], strict=True)}
+
+
+def protocol_results(collection: Collection, scenario: str = "upright", body: str = "standard",
+                     sigma: float = 0.0) -> dict[str, Any]:
+    """Every claim of the summary as a distribution over seeds (``stats.distribution``), per
+    protocol (``protocols``: ``paper``, ``recipe``), over the compared condition's runs.
+
+    Returns:
+        ``{protocol: {groups: {obs: group}, episodes, table2: {condition: dist},
+        table2_batches: {condition: {mean, std, seed}} (one policy's batch s.d., the paper's
+        statistic), noise: {"final_linking_<σ>", "success_<σ>", "linking_drop",
+        "success_drop": dist}, online: {obs: dist}, training: {obs: {success, reward: dist}},
+        ordering: {metric: {pairs: {"a-b": paired difference}, verdict}}}}``; a protocol
+        without runs is left out.
+    """
+    runs = select_runs(collection.complete_runs, scenario, body, sigma)
+    out: dict[str, Any] = {}
+    for protocol in ("paper", "recipe"):
+        groups = _protocol_groups(runs, protocol)
+        if not groups:
+            continue
+        wl = groups.get("wl")
+        res: dict[str, Any] = {"groups": groups, "table2": {}, "table2_batches": {},
+                               "noise": {}, "online": {}, "training": {}, "ordering": {}}
+        mine = runs[runs["group"].isin(groups.values())]
+        res["episodes"] = sorted({int(e) for e in mine["episodes_total"].dropna()})
+        success = collection.success[collection.success["group"] == wl]
+        for cond in TABLE2:
+            rows = success[success["condition"] == cond]
+            if rows.empty:
+                continue
+            res["table2"][cond] = distribution(
+                {s: 100 * v for s, v in _by_seed(rows, "success").items()})
+            first = rows[rows["seed"] == rows["seed"].min()]
+            rates = 100 * first.groupby("batch")["success"].mean()
+            res["table2_batches"][cond] = {"mean": float(rates.mean()),
+                                           "std": float(rates.std(ddof=0)),
+                                           "seed": int(first["seed"].iloc[0])}
+        noise = collection.noise[collection.noise["group"] == wl]
+        if not noise.empty:
+            final = noise[noise["step"] == noise["step"].max()]
+            final = final.assign(ok=100.0 * (final["linking"] > SUCCESS_THRESHOLD))
+            at = {s: final[np.isclose(final["sigma"].astype(float), s)] for s in NOISE_ENDS}
+            link = {s: _by_seed(f, "linking") for s, f in at.items()}
+            ok = {s: _by_seed(f, "ok") for s, f in at.items()}
+            lo, hi = NOISE_ENDS
+            for s in NOISE_ENDS:
+                res["noise"][f"final_linking_{s:g}"] = distribution(link[s])
+                res["noise"][f"success_{s:g}"] = distribution(ok[s])
+            res["noise"]["linking_drop"] = paired_difference(link[lo], link[hi])
+            res["noise"]["success_drop"] = paired_difference(ok[lo], ok[hi])
+        metrics: dict[str, dict[str, dict[int, float]]] = {"success": {}, "reward": {}}
+        for obs, group in groups.items():
+            of = mine[mine["group"] == group]
+            online = collection.online_eval[collection.online_eval["group"] == group]
+            res["online"][obs] = distribution(_last_online(online)) if len(online) else None
+            metrics["success"][obs] = {int(s): 100 * float(v) for s, v in
+                                       zip(of["seed"], of["success_rate"], strict=True)}
+            eps = collection.episodes[collection.episodes["group"] == group]
+            metrics["reward"][obs] = _by_seed(eps, "reward_mean") if len(eps) else {}
+            res["training"][obs] = {m: distribution(v[obs]) for m, v in metrics.items()}
+        comparable = mine["comparison"].nunique() <= 1
+        for metric, values in metrics.items():
+            pairs = {f"{a}-{b}": paired_difference(values[a], values[b])
+                     for a, b in PAIRS if values.get(a) and values.get(b)} if comparable else {}
+            verdict = ordering_verdict(list(pairs.values()) if len(pairs) == len(PAIRS) else [])
+            verdict = verdict if comparable else "configs differ in more than the obs"
+            res["ordering"][metric] = {"pairs": pairs, "verdict": verdict}
+        out[protocol] = res
+    return out

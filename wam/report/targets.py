@@ -1,13 +1,17 @@
-"""The project's reproduction targets and the findings on missed ones, read from data files.
+"""The report's one target mechanism: ``targets.yaml`` (the claims of the summary, the
+horizontal hold's goal, the generalisation targets) and ``findings/`` (hand-written texts).
 
-``targets.yaml`` (beside this module) lists the targets; ``findings/<name>.md`` holds the cause
-of a miss as far as it was found, a ``# title`` line and a paragraph, so a finding is edited
-without touching Python. ``section`` renders the Targets section: every target with this
-reproduction's number and verdict, and the findings of the missed ones; a miss is never hidden.
+A finding is a markdown file whose front matter names the run group (``group``) and the commit
+(``commit``) it was written for and the numbers it cites (``checks``: ``results.json`` paths,
+``/``-separated, with the value as written). It is shown only when its group is one the report
+shows and every check still reads the same at the written precision; otherwise it is a stale
+finding, listed on the provenance page, never shown as if it were about these runs.
 """
 
 from __future__ import annotations
 
+import functools
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,148 +19,110 @@ from typing import Any
 
 import yaml
 
-from . import fmt
-from .tables import OBS_LABELS, OBS_ORDER
-
 HERE = Path(__file__).resolve().parent
 TARGETS_FILE = HERE / "targets.yaml"
 FINDINGS_DIR = HERE / "findings"
-PAPER_ORDER = " > ".join(OBS_LABELS[k] for k in OBS_ORDER)
-"""The paper's ordering of the observation modes (Sec. V-A), as the report writes it."""
 
 
-@dataclass(frozen=True)
-class NumberTarget:
-    """A number of ``results.json`` that must reach ``goal`` (>=)."""
-
-    label: str
-    path: tuple[str | int, ...]
-    goal: float
-    finding: str
+@functools.lru_cache(maxsize=4)
+def _load(path: Path) -> dict[str, Any]:
+    return yaml.safe_load(path.read_text(encoding="utf-8"))
 
 
-@dataclass(frozen=True)
-class OrderingTarget:
-    """The observation modes ranked by ``training[mode][mean]`` must follow ``OBS_ORDER``."""
-
-    label: str
-    mean: str
-    std: str
-    scale: float
-    unit: str
-    digits: int
-    finding: str
+def load_targets(path: Path = TARGETS_FILE) -> dict[str, Any]:
+    """``targets.yaml`` as data: ``claims`` (a list), ``horizontal`` and ``generalization``."""
+    return _load(path)
 
 
-@dataclass(frozen=True)
-class Targets:
-    """The targets of ``targets.yaml``."""
-
-    numbers: tuple[NumberTarget, ...]
-    orderings: tuple[OrderingTarget, ...]
-
-    @property
-    def findings(self) -> list[str]:
-        """The finding files the targets name, each once, in order of appearance."""
-        names = [t.finding for t in self.numbers] + [t.finding for t in self.orderings]
-        return list(dict.fromkeys(names))
-
-
-def load_targets(path: Path = TARGETS_FILE) -> Targets:
-    """Read a targets file.
-
-    Args:
-        path: a YAML file with the lists ``numbers`` and ``orderings`` (see ``targets.yaml``).
-
-    Returns:
-        The targets, in file order.
-    """
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    numbers = tuple(NumberTarget(str(t["label"]), tuple(t["path"]), float(t["goal"]),
-                                 str(t["finding"])) for t in data["numbers"])
-    orderings = tuple(OrderingTarget(str(t["label"]), str(t["mean"]), str(t["std"]),
-                                     float(t["scale"]), str(t["unit"]), int(t["digits"]),
-                                     str(t["finding"])) for t in data["orderings"])
-    return Targets(numbers, orderings)
-
-
-def load_finding(name: str, folder: Path = FINDINGS_DIR) -> tuple[str, str]:
-    """A finding's title and text.
-
-    Args:
-        name: its file name in ``folder``.
-        folder: the findings folder.
-
-    Returns:
-        ``(title, paragraph)``: the ``# `` line without the hash, and the rest with its lines
-        joined by single spaces (a markdown paragraph on one line).
-
-    Raises:
-        ValueError: the file does not start with a ``# title`` line.
-    """
-    lines = (folder / name).read_text(encoding="utf-8").strip().splitlines()
-    if not lines or not lines[0].startswith("# "):
-        raise ValueError(f"finding {name}: the first line must be '# <title>'")
-    body = " ".join(line.strip() for line in lines[1:] if line.strip())
-    return lines[0][2:].strip(), body
-
-
-def _lookup(results: Mapping[str, Any], path: Sequence[str | int]) -> Any:
-    """``results[path[0]][path[1]]...``, or None where a key or index is missing."""
-    value: Any = results
+def lookup(tree: Any, path: Sequence[str | int]) -> Any:
+    """``tree[path[0]][path[1]]...`` (text keys that are integers index lists); None where a
+    key is missing."""
+    value = tree
     for key in path:
         try:
-            value = value[key]
-        except (KeyError, IndexError, TypeError):
+            value = value[int(key)] if isinstance(value, list) else value[key]
+        except (KeyError, IndexError, TypeError, ValueError):
             return None
     return value
 
 
-def section(results: Mapping[str, Any], targets: Targets | None = None,
-            findings: Path = FINDINGS_DIR) -> list[str]:
-    """The Targets section's lines (below its heading): table, then the missed findings.
+def paper_value(paper: Mapping[str, Any], claim: Mapping[str, Any]) -> float | None:
+    """The paper's number of a claim: the value at its one path, or the difference of two."""
+    values = [lookup(paper, p) for p in claim.get("paper") or []]
+    values = [v.get("mean") if isinstance(v, dict) else v for v in values]
+    if not values or any(v is None for v in values):
+        return None
+    return float(values[0]) if len(values) == 1 else float(values[0]) - float(values[1])
 
-    Args:
-        results: ``results.json``'s content.
-        targets: the targets (default: ``targets.yaml``).
-        findings: the findings folder.
 
-    Returns:
-        Markdown lines, ending with an empty line.
+def goal_of(paper: Mapping[str, Any], claim: Mapping[str, Any]) -> float | None:
+    """The goal the claim's interval is compared with (``paper``: the paper's number)."""
+    goal = claim.get("goal")
+    return paper_value(paper, claim) if goal == "paper" else None if goal is None else float(goal)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A hand-written text and what it was written for."""
+
+    name: str
+    title: str
+    text: str
+    group: str
+    commit: str
+    checks: dict[str, str]
+
+    def stale(self, results: Mapping[str, Any], groups: set[str]) -> str | None:
+        """Why the finding does not describe these runs (``None``: it does)."""
+        if self.group not in groups:
+            return f"its group {self.group} is not in this report"
+        for path, written in self.checks.items():
+            value = lookup(results, path.split("/"))
+            digits = len(written.partition(".")[2])
+            if value is None or not math.isfinite(float(value)) or \
+                    f"{float(value):.{digits}f}" != written:
+                return f"{path} is {value if value is None else round(float(value), digits)}, " \
+                       f"it says {written}"
+        return None
+
+
+def load_findings(folder: Path = FINDINGS_DIR) -> list[Finding]:
+    """Every finding of ``folder``, by file name.
+
+    Raises:
+        ValueError: a file without front matter (group, commit, checks) or ``# title``.
     """
-    targets = load_targets() if targets is None else targets
-    lines = ["The project's targets (the paper's numbers or better, same protocol). A missed "
-             "target is reported as missed, with the cause as far as it was found (below the "
-             "table), not tuned away.", "",
-             "| target | goal | this reproduction | |", "|---|---|---|---|"]
-    missed: list[str] = []
-    for target in targets.numbers:
-        value = _lookup(results, target.path)
-        verdict = "no data" if value is None else ("met" if value >= target.goal else "missed")
-        lines.append(f"| {target.label} | ≥ {fmt.num(target.goal)} | {fmt.num(value)} "
-                     f"| {verdict} |")
-        if verdict == "missed":
-            missed.append(target.finding)
-    training = {k: v for k, v in (results.get("training") or {}).items() if v is not None}
-    for order_target in targets.orderings:
-        have = [k for k in training if training[k].get(order_target.mean) is not None]
-        if not have:
-            continue
-        order = sorted(have, key=lambda k: -training[k][order_target.mean])
+    out = []
+    for path in sorted(folder.glob("*.md")):
+        text = path.read_text(encoding="utf-8")
+        _, sep, rest = text.partition("---\n")
+        front, sep2, body = rest.partition("\n---\n")
+        meta = yaml.safe_load(front) if sep and sep2 else None
+        lines = body.strip().splitlines()
+        if not isinstance(meta, dict) or not {"group", "commit", "checks"} <= set(meta) \
+                or not lines or not lines[0].startswith("# "):
+            raise ValueError(f"finding {path.name}: needs front matter (group, commit, checks) "
+                             "between '---' lines, then a '# title' line")
+        out.append(Finding(path.stem, lines[0][2:].strip(),
+                           " ".join(line.strip() for line in lines[1:] if line.strip()),
+                           str(meta["group"]), str(meta["commit"]),
+                           {str(k): str(v) for k, v in meta["checks"].items()}))
+    return out
 
-        def cell(k: str, key: str, t: OrderingTarget = order_target) -> str:
-            return fmt.scaled(training[k].get(key), t.scale, t.digits)
 
-        ours = " > ".join(f"{OBS_LABELS.get(k, k)} ({cell(k, order_target.mean)} ± "
-                          f"{cell(k, order_target.std)}{order_target.unit})" for k in order)
-        met = order == [k for k in OBS_ORDER if k in have]
-        lines.append(f"| {order_target.label} | {PAPER_ORDER} | {ours} "
-                     f"| {'met' if met else 'missed'} |")
-        if not met:
-            missed.append(order_target.finding)
-    if missed:
-        lines += ["", "Missed targets, causes as far as found:", ""]
-        for name in dict.fromkeys(missed):
-            title, text = load_finding(name, findings)
-            lines.append(f"- {title}: {text}")
-    return lines + [""]
+def findings_lines(results: Mapping[str, Any], groups: set[str],
+                   findings: Sequence[Finding] | None = None, only: str | None = None) -> list[str]:
+    """The findings that describe these runs (of ``only``'s group, when given), each as a
+    bullet naming its group and commit; ``[]`` without."""
+    shown = [f for f in (load_findings() if findings is None else findings)
+             if f.stale(results, groups) is None and (only is None or f.group == only)]
+    return [*(f"- **{f.title}** (written for {f.group} at {f.commit}; its numbers checked "
+              f"against this report): {f.text}" for f in shown), *([""] if shown else [])]
+
+
+def stale_lines(results: Mapping[str, Any], groups: set[str],
+                findings: Sequence[Finding] | None = None) -> list[str]:
+    """The stale findings (not shown), each with the reason."""
+    return [f"- stale finding `{f.name}` ({f.title}; written for {f.group} at {f.commit}): "
+            f"{why}" for f in (load_findings() if findings is None else findings)
+            if (why := f.stale(results, groups)) is not None]

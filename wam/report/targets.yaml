@@ -1,59 +1,63 @@
-# The project's reproduction targets (the paper's numbers or better, same protocol),
-# read by wam/report/targets.py for the report's Targets section.
+# The one list of the report's targets, read by wam/report/targets.py.
 #
-# numbers: a value of results.json (``path``: its keys; -1 = the last element) that must
-#   reach ``goal`` (>=). orderings: the observation modes ranked by a training statistic
-#   of results.json's ``training`` (``mean``, shown ± ``std``, times ``scale``, with
-#   ``digits`` decimals and ``unit``) must follow the paper's order (W+L > W > P).
-# finding: the file in findings/ with the cause of a miss as far as it was found (shown
-#   under the table only when the target is missed; its '# ' line names it).
-
-numbers:
-  - label: "success, standard (%)"
-    path: ["success", "standard", "mean"]
-    goal: 99.0
-    finding: success-standard.md
-  - label: "success, slim (%)"
-    path: ["success", "slim", "mean"]
-    goal: 98.0
-    finding: success-slim.md
-  - label: "success, stout (%)"
-    path: ["success", "stout", "mean"]
-    goal: 95.0
-    finding: success-stout.md
-  - label: "success, floating (%)"
-    path: ["success", "floating", "mean"]
-    goal: 100.0
-    finding: success-floating.md
-  - label: "success, horizontal (%)"
-    path: ["success", "horizontal", "mean"]
-    goal: 95.0
-    finding: success-horizontal.md
-  - label: "mean final Γ_U, σ = 0 m"
-    path: ["noise", "0.0", -1]
-    goal: 1.78
-    finding: noise-sigma0.md
-  - label: "mean final Γ_U, σ = 0.3 m"
-    path: ["noise", "0.3", -1]
-    goal: 1.7
-    finding: noise-sigma0.3.md
-  - label: "online eval Γ_U by 2000 episodes (W+L)"
-    path: ["online_eval", "wl", "linking", -1]
+# claims: the paper's claims, one row each of the summary table (the first lines of
+#   reports/README.md). ``path``: a number of results.json["protocols"][<protocol>] (a
+#   distribution over seeds, wam/report/stats.py); ``paper``: where the paper's number is in
+#   paper_reference.json (a list of paths: their difference); ``goal``: the number the 95 %
+#   interval is compared with (``paper``: the paper's number); ``at_most``: lower is better.
+#   An ``ordering`` row compares the observation modes W+L > W > P by a metric of
+#   results.json["protocols"][<protocol>]["ordering"]: reproduced only when every pairwise
+#   paired difference's interval excludes zero.
+# horizontal: the horizontal hold (the paper shows it, gives no number): the goal of the
+#   shipped horizontal policy's success, results.json["success"]["horizontal"]["mean"].
+# generalization: the targets of the `wide` W+L policies (issue #13), read by
+#   wam/report/generalization.py.
+claims:
+  - claim: "Table II standard body, success (%)"
+    path: [table2, standard]
+    paper: [[success, standard]]
+    goal: paper
+  - claim: "Table II slim body, success (%)"
+    path: [table2, slim]
+    paper: [[success, slim]]
+    goal: paper
+  - claim: "Table II stout body, success (%)"
+    path: [table2, stout]
+    paper: [[success, stout]]
+    goal: paper
+  - claim: "floating body, success (%)"
+    path: [table2, floating]
+    paper: [[success, floating]]
+    goal: paper
+  - claim: "noise σ = 0 m, mean final Γ_U"
+    path: [noise, final_linking_0]
+    paper: [[noise, "0.0", linking, -1]]
+    goal: paper
+  - claim: "noise σ = 0.3 m, mean final Γ_U"
+    path: [noise, final_linking_0.3]
+    paper: [[noise, "0.3", linking, -1]]
+    goal: paper
+  - claim: "noise σ = 0 → 0.3 m, drop of mean final Γ_U"
+    path: [noise, linking_drop]
+    paper: [[noise, "0.0", linking, -1], [noise, "0.3", linking, -1]]
+    goal: paper
+    at_most: true
+  - claim: "noise σ = 0 → 0.3 m, drop of success (points)"
+    path: [noise, success_drop]
+  # The paper's W+L curve (Fig. 6b) stays near 1.9 from about episode 600 on; its last point
+  # (1.99) is one noisy value of it, so the goal is the plateau.
+  - claim: "online evaluation, final Γ_U (W+L)"
+    path: [online, wl]
+    paper: [[online_eval, linking, -1]]
     goal: 1.9
-    finding: online-eval.md
-
-orderings:
-  - label: "ablation ordering of reward curves (mean reward over training ± s.d. over seeds)"
-    mean: reward_curve_mean
-    std: reward_curve_std
-    scale: 1.0
-    unit: ""
-    digits: 2
-    finding: ablation-ordering.md
-  - label: "ablation ordering by final success (± s.d. over seeds)"
-    mean: success_rate_mean
-    std: success_rate_std
-    scale: 100.0
-    unit: " %"
-    digits: 1
-    finding: ablation-ordering.md
+  - claim: "ordering W+L > W > P, final-evaluation success"
+    ordering: success
+  - claim: "ordering W+L > W > P, mean training reward"
+    ordering: reward
+horizontal:
+  goal: 95.0
+generalization:
+  table2: 95.0
+  extrapolation_mean: 90.0
+  extrapolation_min: 75.0
+  drift_gap: 20.0

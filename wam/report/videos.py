@@ -1,18 +1,21 @@
 """Episode videos in the report: the looping GIFs of ``protocols=[video]`` and ``video=true``.
 
-``wam.evaluate ... protocols=[video]`` writes ``eval/videos/<condition>.gif`` (each body,
-floating; or horizontal) and ``wam.transport ... video=true`` ``eval/videos/transport_<task>.gif``.
-The report embeds them: by a relative link when the runs are inside the report's folder
-(``reports/runs``, no second copy in git), else copied as ``video_<name>.gif``; the MP4s stay in
-the run folder.
+``wam.evaluate ... protocols=[video]`` writes ``eval/videos/<condition>.gif`` and ``wam.transport
+... video=true`` ``eval/videos/transport_<task>.gif``. The report embeds them by a relative link
+when the runs are inside the report's folder (``reports/runs``: no second copy in git), else
+copies them as ``video_<name>.gif``.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .collect import Collection
 from .evalfiles import primary_eval_dir
+
+if TYPE_CHECKING:
+    from .page import Context, Page
 
 PREFIX = "video_"
 
@@ -33,15 +36,23 @@ def episode_videos(collection: Collection) -> dict[str, Path]:
     return out
 
 
-def markdown_lines(links: dict[str, str]) -> list[str]:
-    """The videos section: each GIF (name → link relative to the report) embedded with its
-    name (none: how to make them)."""
-    if not links:
-        return ["- No episode videos: `python -m wam.evaluate run_dir=... \"protocols=[video]\"`"
-                " and `python -m wam.transport run_dir=... video=true`.", ""]
-    lines = ["Deterministic episodes of the shipped paper-protocol policies, every simulated "
-             "substep sampled at 15 frames per second (GIFs at half that rate; the MP4s are in "
-             "the runs' `eval/videos/`), Γ and the step drawn on each frame.", ""]
-    for name, link in links.items():
-        lines += [f"![{name}]({link})", "", f"*{name.replace('_', ' ')}*", ""]
-    return lines
+def add_videos(page: Page, ctx: Context, horizontal: bool) -> None:
+    """Add the videos of the upright (or horizontal) episodes to ``page``, each embedded under
+    its name (a relative link, or a copy among the page's files)."""
+    lines = []
+    out = ctx.out.resolve()
+    for name, gif in episode_videos(ctx.everything).items():
+        if name.startswith("horizontal") != horizontal:
+            continue
+        if gif.resolve().is_relative_to(out):
+            target = gif.resolve().relative_to(out).as_posix()
+        else:
+            target = f"{PREFIX}{name}.gif"
+            page.files[target] = gif.read_bytes()
+        run = gif.parent.parent.parent
+        where = run.relative_to(ctx.everything.root) if run.is_relative_to(
+            ctx.everything.root) else run.name
+        lines += [f"![{name}]({target})", "", f"*{name.replace('_', ' ')}* (`{where}`, the "
+                  "first deterministic episode of the video protocol)", ""]
+    if lines:
+        page.lines += ["## Videos", "", *lines]

@@ -15,7 +15,7 @@ scene calibration (``calibration.json``):
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -25,12 +25,9 @@ import yaml
 from matplotlib.figure import Figure
 
 from . import fmt
+from .page import Context, Page
 from .tables import SUCCESS_THRESHOLD
 
-FINDINGS = Path(__file__).resolve().parent / "water.md"
-"""What the water results mean (hand-written, shown under the section's tables)."""
-FIGURES = ("fig_horizontal_online.png", "fig_horizontal_holds.png")
-"""The section's figures (written by ``wam.report.write``)."""
 SATURATED = 0.99
 """An arm actuator at this share of its effort limit or more counts as saturated."""
 
@@ -225,12 +222,18 @@ def _table(caption: str, header: list[str], rows: list[list[str]]) -> list[str]:
             *("| " + " | ".join(row) + " |" for row in rows), ""]
 
 
-def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[str]:
-    """The section's lines (none without results); ``files`` are the report's files, whose
-    horizontal figures (``FIGURES``) are shown when written."""
+def page(ctx: Context) -> Page:
+    """The water page (``markdown_lines`` of ``results.json["water"]``)."""
+    return Page("water", "The person in water: the anchor weld against buoyancy (beyond the "
+                "paper)", markdown_lines(ctx.results.get("water") or {}))
+
+
+def markdown_lines(res: Mapping[str, Any]) -> list[str]:
+    """The scripted holds, the lying body's height, the scripted cradle lift, trained policies
+    in both water models, their cradle lift and drag (no data: how to make it)."""
     if not res:
-        return ["No water-model results (`python -m wam.calibrate`, `python -m wam.evaluate "
-                "... protocols=[water]`).", ""]
+        return ["No water-model results (`python -m wam.calibrate`, `python -m "
+                "wam.evaluate ... protocols=[water]`).", ""]
     lines: list[str] = []
     scripted = res.get("scripted") or {}
     if scripted:
@@ -296,24 +299,6 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
         lines += _table("Trained policies in both water models (Table II conditions, 5 × 100 "
                         "episodes, the same seeds; success %, mean final Γ):",
                         ["policy", "trained with", "condition", "anchor", "buoyant"], rows)
-    training = pd.DataFrame(res.get("training") or [])
-    if not training.empty:
-        lines += _table("Horizontal policies (standard body, waves) by the water they trained "
-                        "in (final evaluation of `wam.run`, deterministic episodes):",
-                        ["experiment", "water", "algo", "episodes", "seed", "success",
-                         "mean final Γ_H"],
-                        [[str(r.experiment), str(r.trained_water), str(r.algo), str(r.episodes),
-                          str(r.seed), f"{fmt.num(r.success, 1)} % of {r.n}",
-                          fmt.num(r.final_linking)] for r in training.itertuples()])
-    if FIGURES[0] in files:
-        lines += [f"![horizontal online evaluation]({FIGURES[0]})", "",
-                  "Online evaluation of the horizontal runs (one deterministic episode every 10 "
-                  f"training episodes, mean of {SMOOTH}).", ""]
-    if FIGURES[1] in files:
-        lines += [f"![horizontal holds]({FIGURES[1]})", "",
-                  "Final holds of the shipped horizontal policy (waves, in the water it "
-                  "trained in) on the three bodies, the captions' Γ is Γ_H "
-                  "(`protocols=[pictures]`).", ""]
     cradle = pd.DataFrame(res.get("cradle") or [])
     if not cradle.empty:
         lines += ["Cradle lift out of buoyant water (`python -m wam.transport ... task=cradle "
@@ -346,6 +331,4 @@ def markdown_lines(res: Mapping[str, Any], files: Sequence[str] = ()) -> list[st
                         "release, slide the robot 1 m back) in both water models; held = the "
                         "person followed between the arms:",
                         ["policy", "body", "anchor", "buoyant"], drag_rows)
-    if FINDINGS.exists():
-        lines += [FINDINGS.read_text().strip(), ""]
     return lines
