@@ -127,7 +127,8 @@ def differences(results: Mapping[str, Any], versions: Mapping[str, str]) -> list
         " seeds" for n, r in (results.get("protocols") or {}).items()) or "no runs"
     return ["**How this setup differs from the paper's**", "",
             f"- Simulator: MuJoCo {mujoco} with this project's scene (`wam/sim`), not the "
-            "paper's simulation; the person is a capsule humanoid with three body presets.",
+            "paper's simulation; the person's body and its three presets are this project's "
+            "(`wam/sim/humanoid.py`).",
             "- Robot model: a Baxter arm model and joint controller of this project "
             "(`wam/sim/baxter.py`), not the paper's.",
             "- Network: Stable-Baselines3 recurrent PPO (LSTM policy; `algo=fast` in the "
