@@ -88,3 +88,19 @@ def test_atomic_path_keeps_the_suffix_in_the_same_folder(tmp_path: Path) -> None
         assert tmp.exists() and not target.exists()
         tmp.write_bytes(b"zip")
     assert target.read_bytes() == b"zip" and not tmp.exists()
+
+
+RENAMES = ("os.replace(", "os.rename(", "mkstemp(", "NamedTemporaryFile(", ".rename(tmp",
+           ".replace(path")
+"""What a module renaming temporary files itself would call (``wam/files.py`` does, alone)."""
+
+
+def test_no_module_but_files_renames_temporary_files() -> None:
+    """Every durable write goes through ``wam.files`` (issue 27 §8: ``deploy/export.py`` and
+    ``video.py`` used to write their own temporary file and rename it)."""
+    package = Path(files.__file__).resolve().parent
+    offenders = [f"{p.relative_to(package.parent)}: {needle}"
+                 for p in sorted(package.rglob("*.py")) if p.name != "files.py" or
+                 p.parent != package
+                 for needle in RENAMES if needle in p.read_text(encoding="utf-8")]
+    assert offenders == []

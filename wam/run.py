@@ -7,7 +7,9 @@ overrides and what differs from the defaults), ``checkpoints/``, ``tb/`` (Tensor
 ``summary.json``. A run directory with a ``summary.json`` is complete and is skipped when the
 command is repeated; one without it resumes from its last checkpoint (after Ctrl-C, SIGTERM or
 kill -9), or starts clean when it has none. One process at a time holds a run folder
-(``wam.runs.lock``): a second one exits with one line (exit code 75).
+(``wam.runs.lock``): a second one exits with one line (exit code 75). ``summary.json`` records
+``model_sha256``, the SHA-256 of ``final_model.zip``, which every later load checks
+(``wam.agents.storage.verify_policy``).
 """
 
 from __future__ import annotations
@@ -30,7 +32,14 @@ from wam.agents.callbacks import TrainingMonitor, curriculum_difficulty
 from wam.agents.factory import build_model, env_kwargs, make_vec_env
 from wam.agents.logs import EVAL_FIELDS, episode_fields, truncate_csv
 from wam.agents.rollout import run_episodes
-from wam.agents.storage import PolicyFileError, checkpoint_timesteps, load_model
+from wam.agents.storage import (
+    MODEL_FILE,
+    MODEL_SHA_KEY,
+    PolicyFileError,
+    checkpoint_timesteps,
+    load_model,
+    sha256_file,
+)
 from wam.cli import run_checked
 from wam.config import Config, ConfigError, register_configs, validate
 from wam.envs.holding import HoldingEnv
@@ -195,8 +204,9 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
         monitor.rollout_start_episodes = cfg.train.episodes
         monitor.rollout_start_timesteps = model.num_timesteps
         monitor.checkpoint()
-    with atomic_path(run_dir / "final_model.zip") as tmp:
+    with atomic_path(run_dir / MODEL_FILE) as tmp:
         model.save(tmp)
+    model_sha256 = sha256_file(run_dir / MODEL_FILE)  # what loading checks (verify_policy)
     t0 = time.perf_counter()
     if curriculum > 0.0:  # the final evaluation is on the full domain
         venv.env_method("set_difficulty", 1.0)
@@ -213,7 +223,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any] | None:
         "eval_wall_time_s": round(time.perf_counter() - t0, 2),
         "command": " ".join(["python -m wam.run", *sys.argv[1:]]),
         "git_commit": git_commit(), "machine": machine(), "cpu": cpu(), "versions": versions(),
-        "resumed_at_episodes": resumed_at,
+        "resumed_at_episodes": resumed_at, MODEL_SHA_KEY: model_sha256,
     }
     atomic_write_json(summary_path, summary)
     print(f"done: {run_dir}  success {summary['success_rate']:.0%} over {len(records)} "

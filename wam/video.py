@@ -17,8 +17,6 @@ needs OpenGL offscreen (``MUJOCO_GL=egl``).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -27,6 +25,8 @@ from typing import Any
 
 import mujoco
 import numpy as np
+
+from wam.files import atomic_path
 
 FPS = 15.0
 """Frames per simulated second of the MP4."""
@@ -207,22 +207,6 @@ class EpisodeVideo:
                 "final_linking": self.records[-1].linking}
 
 
-@contextmanager
-def _atomic_path(path: Path) -> Iterator[Path]:
-    """A temporary path beside ``path`` (same suffix) that replaces it when the block ends."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
-
-
 def write_mp4(frames: list[np.ndarray], path: Path, fps: float = FPS) -> None:
     """Write ``frames`` (``(H, W, 3) uint8``, H and W even) as H.264 MP4, atomically."""
     try:
@@ -230,7 +214,7 @@ def write_mp4(frames: list[np.ndarray], path: Path, fps: float = FPS) -> None:
     except ImportError:
         raise ImportError("MP4 videos need imageio-ffmpeg: pip install -e '.[video]'") from None
     height, width = frames[0].shape[:2]
-    with _atomic_path(path) as tmp:
+    with atomic_path(path) as tmp:
         writer = imageio_ffmpeg.write_frames(
             str(tmp), (width, height), fps=fps, codec="libx264", pix_fmt_out="yuv420p",
             quality=None, macro_block_size=2,
@@ -247,7 +231,7 @@ def write_gif(frames: list[np.ndarray], path: Path, fps: float) -> None:
 
     images = [Image.fromarray(f).quantize(GIF_COLORS, method=Image.Quantize.MEDIANCUT)
               for f in frames]
-    with _atomic_path(path) as tmp:
+    with atomic_path(path) as tmp:
         images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
                        duration=int(round(1000 / fps)), loop=0, optimize=True)
 

@@ -218,6 +218,23 @@ def test_export_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.onnx"]
 
 
+def test_export_takes_a_shipped_policy_name(tmp_path: Path, capsys) -> None:
+    """``--policy upright-paper-wl`` (reports/policies.json), as ``wam.deploy --policy`` and
+    ``wam.evaluate`` accept it; the export is the same file as from the run folder; an unknown
+    name is one line naming the known ones, exit 2, nothing written."""
+    by_name, by_path = tmp_path / "name.onnx", tmp_path / "path.onnx"
+    assert deploy_main(["export", "--policy", "upright-paper-wl", "--out", str(by_name)]) == 0
+    assert "exported upright-paper-wl" in capsys.readouterr().out
+    export_onnx(SHIPPED["upright"], by_path)
+    assert OnnxPolicy(by_name).settings == OnnxPolicy(by_path).settings
+    assert deploy_main(["export", "--policy", "no-such-policy",
+                        "--out", str(tmp_path / "x.onnx")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "'no-such-policy'" in err and "upright-paper-wl" in err
+    assert not (tmp_path / "x.onnx").exists()
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []  # no temp left
+
+
 class _Normalised(th.nn.Module):
     """A features extractor with a per-key observation normaliser held as buffers, in front
     of the trained one (what an observation normaliser inside the extractor looks like)."""

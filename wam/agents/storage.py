@@ -10,8 +10,14 @@ into it with ``load_state_dict(strict=True)``; a resume also restores the optimi
 way and takes its step count from the checkpoint's ``state.json``. A file that cannot be loaded
 like this raises ``PolicyFileError`` (a ``ValueError``) with a one-line reason.
 
-Shipped policies are also pinned by SHA-256 in a manifest (``reports/policies.json``, see
-``check_manifest``), so a swapped file is refused before it is evaluated.
+Before a run's final policy is loaded (``load_run_policy``, ``wam.deploy.HoldingController``)
+its bytes are checked against a SHA-256 (``verify_policy``): the one the shipped-policy manifest
+(``reports/policies.json``) pins when the run is listed there (by name or by folder), else the
+one training recorded in the run's ``summary.json`` (``MODEL_SHA_KEY``, written beside the
+model). A mismatch raises ``PolicyHashError`` naming the file, so a swapped or damaged policy
+never drives the arms. A run trained before the hash was recorded, and not shipped, has no hash
+to check: it loads as before, then one ``note:`` line on stderr says nothing was verified
+(``UNVERIFIED``, ``load_verified``). Checkpoints (a resume) and ``.onnx`` exports are not checked.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import sys
 import warnings
 import zipfile
 from collections.abc import Mapping
@@ -31,7 +38,7 @@ from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 
-from wam.agents.manifest import read_manifest
+from wam.agents.manifest import SHIPPED_MANIFEST, read_manifest
 
 POLICY_MEMBER = "policy.pth"
 OPTIMIZER_MEMBER = "policy.optimizer.pth"
@@ -39,11 +46,19 @@ MAX_MEMBER_BYTES = 64 * 2**20
 """Largest uncompressed ``.pth`` entry read (the paper's policy is ~1 MB, its Adam state ~2 MB);
 a bigger entry is refused before it is decompressed (zip bombs)."""
 MODEL_FILE = "final_model.zip"
-"""Fields every record of the shipped-policy manifest has; records may carry more."""
+"""A run's final policy (written by ``wam.run``)."""
+MODEL_SHA_KEY = "model_sha256"
+"""The ``summary.json`` key of the SHA-256 of ``final_model.zip``, recorded at training."""
+MANIFEST, SUMMARY, UNVERIFIED = "manifest", "summary", "unverified"
+"""What ``verify_policy`` checked a policy against."""
 
 
 class PolicyFileError(ValueError):
     """A policy file that cannot be loaded weights-only (one-line reason)."""
+
+
+class PolicyHashError(PolicyFileError):
+    """A policy file whose SHA-256 is not the one pinned for it (one line naming the file)."""
 
 
 def read_member(zip_path: str | Path, member: str) -> Any:
@@ -198,7 +213,103 @@ def load_run_policy(run_dir: str | Path) -> tuple[DictConfig, RecurrentPPO]:
 
     run_dir = Path(run_dir)
     cfg = load_run_config(run_dir / "config.yaml")
-    return cfg, load_model(cfg, run_dir / MODEL_FILE)
+    return cfg, load_verified(cfg, run_dir / MODEL_FILE)
+
+
+def load_verified(cfg: DictConfig, zip_path: str | Path) -> RecurrentPPO:
+    """A run's final policy: its SHA-256 checked (``verify_policy``), then loaded weights-only.
+
+    A policy nothing pins (``UNVERIFIED``) is loaded and then one ``note:`` line on stderr says
+    so; a policy that fails to load is only its error line.
+
+    Args:
+        cfg: the run's validated config.
+        zip_path: its ``final_model.zip`` (or another zip, which nothing pins).
+
+    Returns:
+        The model (placeholder envs: predict only).
+
+    Raises:
+        PolicyHashError: the file is not the one pinned for it.
+        PolicyFileError: the file cannot be loaded weights-only.
+    """
+    checked = verify_policy(zip_path)
+    model = load_model(cfg, zip_path)
+    if checked == UNVERIFIED:
+        print(f"note: {zip_path}: no SHA-256 pins this policy (not shipped, and its run "
+              f"predates {MODEL_SHA_KEY} in summary.json); loaded unverified", file=sys.stderr)
+    return model
+
+
+def pinned_sha256(zip_path: str | Path,
+                  manifest: str | Path | None = None) -> tuple[str, str, str] | None:
+    """The SHA-256 a policy file must have and where it is pinned, if anywhere.
+
+    Args:
+        zip_path: a policy zip; only a run's ``final_model.zip`` can be pinned.
+        manifest: the shipped-policy manifest (default ``SHIPPED_MANIFEST``; its records'
+            folders are relative to the folder above the manifest's, the repository).
+
+    Returns:
+        ``(hex digest, kind, where)``: ``MANIFEST`` and the manifest's record of the zip's run
+        folder, else ``SUMMARY`` and the ``summary.json`` beside it, with the hash recorded at
+        training (``MODEL_SHA_KEY``); ``None`` when neither pins it.
+
+    Raises:
+        PolicyFileError: ``summary.json`` or the manifest cannot be read.
+    """
+    zip_path = Path(zip_path)
+    if zip_path.name != MODEL_FILE:
+        return None
+    run_dir = zip_path.resolve().parent
+    manifest = Path(SHIPPED_MANIFEST if manifest is None else manifest)
+    if manifest.is_file():
+        try:
+            records = read_manifest(manifest)
+        except ValueError as err:
+            raise PolicyFileError(str(err)) from None
+        root = manifest.resolve().parent.parent
+        for record in records:
+            if (root / record["run_dir"]).resolve() == run_dir:
+                return str(record["sha256"]), MANIFEST, f"{manifest} ({record['name']})"
+    summary = zip_path.parent / "summary.json"
+    if summary.is_file():
+        try:
+            recorded = json.loads(summary.read_text()).get(MODEL_SHA_KEY)
+        except (OSError, json.JSONDecodeError, AttributeError) as err:
+            raise PolicyFileError(f"{summary}: not readable ({err})") from None
+        if recorded is not None:
+            return str(recorded), SUMMARY, str(summary)
+    return None
+
+
+def verify_policy(zip_path: str | Path, manifest: str | Path | None = None) -> str:
+    """Check a policy file's bytes against its pinned SHA-256 before it is loaded.
+
+    Args:
+        zip_path: the policy zip about to be loaded.
+        manifest: the shipped-policy manifest (default ``SHIPPED_MANIFEST``; ``pinned_sha256``).
+
+    Returns:
+        What it was checked against: ``MANIFEST``, ``SUMMARY``, or ``UNVERIFIED`` (nothing
+        pins it, e.g. a run trained before the hash was recorded: ``load_verified`` says so).
+
+    Raises:
+        PolicyHashError: the file's SHA-256 differs from the pinned one (one line, the file).
+        PolicyFileError: the file or its pins cannot be read.
+    """
+    pin = pinned_sha256(zip_path, manifest)
+    if pin is None:
+        return UNVERIFIED
+    expected, kind, where = pin
+    try:
+        digest = sha256_file(zip_path)
+    except OSError as err:
+        raise PolicyFileError(f"{zip_path}: not readable ({err})") from None
+    if digest != expected:
+        raise PolicyHashError(f"{zip_path}: sha256 {digest} differs from {expected} pinned by "
+                              f"{where}; refusing to load it (allowed: the file as trained)")
+    return kind
 
 
 def sha256_file(path: str | Path) -> str:

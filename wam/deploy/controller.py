@@ -247,7 +247,9 @@ class HoldingController:
         (``python -m wam.deploy export``), run with onnxruntime without importing torch, whose
         settings come from the file itself (``config_path`` must then be None). A shipped
         policy's name (``reports/policies.json``, e.g. ``upright-wide-wl``) stands for its run
-        directory."""
+        directory. A ``final_model.zip`` is checked against its SHA-256 before it is loaded
+        (``wam.agents.storage.load_verified``: the manifest's for a shipped run, else the one
+        its ``summary.json`` recorded at training)."""
         policy_path = resolve_policy(policy_path)
         if Path(policy_path).suffix == ".onnx":
             from wam.deploy.onnx_policy import OnnxPolicy
@@ -259,11 +261,11 @@ class HoldingController:
             return cls(onnx_policy, s["scenario"], s["obs"], s["action_scale"],
                        s["laplacian_graph"], s["action"])
 
-        from wam.agents.storage import load_model  # torch: not on the ONNX path
+        from wam.agents.storage import load_verified  # torch: not on the ONNX path
 
         zip_path, config = _resolve_paths(policy_path, config_path)
         cfg = load_run_config(config)
-        model = load_model(cfg, zip_path)
+        model = load_verified(cfg, zip_path)  # its SHA-256 first (PolicyHashError)
         return cls(model, str(cfg.scenario.name), str(cfg.obs.name), float(cfg.env.action_scale),
                    str(cfg.env.laplacian_graph), str(cfg.env.action))
 

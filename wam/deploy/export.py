@@ -1,4 +1,4 @@
-"""``python -m wam.deploy export --policy RUN_DIR --out policy.onnx``: the actor as ONNX.
+"""``python -m wam.deploy export --policy RUN_DIR|NAME --out policy.onnx``: the actor as ONNX.
 
 The exported graph and its metadata are described in ``wam.deploy.onnx_policy``. The graph is
 traced through the policy's own modules — ``pi_features_extractor`` (with any preprocessing it
@@ -13,9 +13,7 @@ from __future__ import annotations
 
 import io
 import json
-import os
 import sys
-import tempfile
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -24,6 +22,7 @@ from typing import Any
 import torch as th
 from torch import nn
 
+from wam.agents.manifest import resolve_policy
 from wam.commands import ArgumentParser
 from wam.config import load_run_config
 from wam.deploy.controller import HoldingController, _resolve_paths
@@ -34,6 +33,7 @@ from wam.deploy.onnx_policy import (
     STATE_INPUTS,
     STATE_OUTPUTS,
 )
+from wam.files import atomic_write_bytes
 
 OPSET = 17
 
@@ -65,16 +65,21 @@ class ExportedActor(nn.Module):
 
 def export_onnx(policy_path: str | Path, out: str | Path,
                 config_path: str | Path | None = None) -> dict[str, Any]:
-    """Export a run's actor to ``out`` (written via a temporary file, fsynced, renamed).
+    """Export a run's actor to ``out`` (written atomically, ``wam.files``).
 
     Args:
-        policy_path: a run directory or a ``.zip`` (as ``HoldingController.load`` takes).
+        policy_path: a run directory, a ``.zip`` or a shipped policy's name
+            (``reports/policies.json``), as ``HoldingController.load`` takes.
         out: the ``.onnx`` file to write.
         config_path: the run's ``config.yaml`` (default: the one beside the policy).
 
     Returns:
         The metadata written (see ``wam.deploy.onnx_policy``).
     """
+    policy_path = resolve_policy(policy_path)  # a shipped name stands for its run folder
+    if policy_path.suffix == ".onnx":
+        raise ValueError(f"policy={policy_path} is an ONNX file already; allowed: a run "
+                         f"folder, its final_model.zip or a shipped policy's name")
     zip_path, config = _resolve_paths(policy_path, config_path)
     ctrl = HoldingController.load(policy_path, config_path)
     cfg = load_run_config(config)
@@ -84,8 +89,8 @@ def export_onnx(policy_path: str | Path, out: str | Path,
                 "source": str(zip_path)}
     policy = getattr(ctrl.model, "policy", None)
     if policy is None:
-        raise ValueError(f"policy={policy_path} is an ONNX file already; allowed: a run "
-                         f"folder or its final_model.zip")
+        raise ValueError(f"policy={policy_path} is not a torch policy; allowed: a run "
+                         f"folder, its final_model.zip or a shipped policy's name")
     return export_actor(policy, settings, Path(out))
 
 
@@ -95,7 +100,7 @@ def export_actor(policy: Any, settings: dict[str, Any], out: Path) -> dict[str, 
     Args:
         policy: a ``RecurrentActorCriticPolicy`` with a ``spaces.Dict`` observation space.
         settings: the ``SETTINGS`` fields (and any extra ones, e.g. ``source``).
-        out: the ``.onnx`` file (written via a temporary file, fsynced, renamed).
+        out: the ``.onnx`` file (written atomically: ``wam.files.atomic_write_bytes``).
 
     Returns:
         The metadata written (``settings`` plus format, inputs and LSTM size).
@@ -122,34 +127,19 @@ def export_actor(policy: Any, settings: dict[str, Any], out: Path) -> dict[str, 
     entry.key, entry.value = METADATA_KEY, json.dumps(meta)
     model.producer_name = "wam"
     onnx.checker.check_model(model)
-    _write_bytes_atomic(out, model.SerializeToString())
+    atomic_write_bytes(out, model.SerializeToString())
     return meta
 
 
-def _write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder, fsync and rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def main(argv: Sequence[str] | None = None) -> int:
-    """``export --policy RUN_DIR [--config CONFIG] --out FILE.onnx``; exit code 2 on bad input."""
+    """``export --policy RUN_DIR|NAME [--config CONFIG] --out FILE.onnx``; exit 2 on bad input."""
     parser = ArgumentParser(
         prog="python -m wam.deploy export",
         description="Write a trained run's deterministic actor (LSTM state as explicit "
                     "inputs/outputs) and its settings as one ONNX file for onnxruntime.")
     parser.add_argument("--policy", required=True,
-                        help="a run directory (final_model.zip + config.yaml) or a .zip")
+                        help="a run directory (final_model.zip + config.yaml), a .zip, or a "
+                             "shipped policy's name (reports/policies.json)")
     parser.add_argument("--config", default=None,
                         help="the run's config.yaml (default: the one beside the policy)")
     parser.add_argument("--out", required=True, help="the .onnx file to write")
