@@ -12,7 +12,7 @@ import yaml
 
 from wam.report.generalization import (
     collect_generalization,
-    figure,
+    figure_png,
     generalization_table,
     ordering,
     per_seed,
@@ -93,16 +93,16 @@ def test_per_seed_has_one_row_per_run_and_condition(root: Path) -> None:
     assert len(seeds) == 10
 
 
-def test_figure_is_written(root: Path, tmp_path: Path) -> None:
-    out = tmp_path / "fig" / "generalization.png"
-    figure(generalization_table(collect_generalization(root)), out)
-    assert out.read_bytes()[:4] == b"\x89PNG"
+def test_figure_is_drawn(root: Path) -> None:
+    png = figure_png(generalization_table(collect_generalization(root)))
+    assert png[:4] == b"\x89PNG"
 
 
 def test_results_and_markdown_lines(root: Path) -> None:
     """``results`` gathers the grid, the orderings and the targets; the section shows a row per
     condition × group, a finding per group and the targets with their verdicts."""
-    from wam.report.generalization import markdown_lines, results
+    from wam.report.generalization import results
+    from wam.report.generalization_page import markdown_lines
 
     res = results(root)
     assert {(r["condition"], r["domain"], r["obs"]) for r in res["grid"]} == {
@@ -120,7 +120,7 @@ def test_results_and_markdown_lines(root: Path) -> None:
 
 @pytest.mark.parametrize(("gap", "text"), [(-0.3, "0"), (0.4, "0"), (-2.4, "-2"), (86.6, "87")])
 def test_gaps_are_whole_points_without_a_signed_zero(gap: float, text: str) -> None:
-    from wam.report.generalization import _points
+    from wam.report.generalization_page import _points
 
     assert _points(gap) == text
 
@@ -128,7 +128,8 @@ def test_gaps_are_whole_points_without_a_signed_zero(gap: float, text: str) -> N
 def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
     """Each training domain gets its Table II over seeds; the paper domain's horizontal runs
     (their own conditions) are not in it."""
-    from wam.report.generalization import markdown_lines, results, table2_by_seed
+    from wam.report.generalization import results, table2_by_seed
+    from wam.report.generalization_page import markdown_lines
 
     for name, scenario, domain, seed, cond, wins in (
             ("ablation/a", "upright", "paper", 0, "standard", 4),
@@ -157,7 +158,7 @@ def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
 
 
 def test_noise_cost_sentence() -> None:
-    from wam.report.generalization import noise_cost_sentence
+    from wam.report.generalization_page import noise_cost_sentence
 
     rows = [{"obs": o, "sigma": s, "linking": 1.7, "success": v}
             for o, pairs in (("pos", ((0.0, 96.6), (0.3, 94.2))),
@@ -172,7 +173,8 @@ def test_searched_holds_come_from_the_calibration(root: Path) -> None:
     """``results`` maps the calibration's ``grid_reach`` onto the grid (absent: not searched);
     the section shows it per row and names the conditions where no searched hold passes, with
     the `wide` W+L figures over the other extrapolation conditions beside the targets."""
-    from wam.report.generalization import markdown_lines, results
+    from wam.report.generalization import results
+    from wam.report.generalization_page import markdown_lines
 
     calibration = {"grid_reach": {"c1": {"searched": None}, "c2": {"searched": 1.2}}}
     res = results(root, calibration)

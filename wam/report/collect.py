@@ -304,11 +304,6 @@ def _transport_frame(parts: list[tuple[dict, pd.DataFrame]]) -> pd.DataFrame:
     return frame
 
 
-def find_run_dirs(runs_root: Path) -> list[Path]:
-    """Every run folder at ``runs_root`` or at any depth below it (a folder with config.yaml)."""
-    return run_folders(runs_root)
-
-
 def collect(runs_root: str | Path, experiment: str | None = None,
             domain: str | None = "paper") -> Collection:
     """Read every run under ``runs_root`` (optionally only one experiment) trained on
@@ -325,7 +320,7 @@ def collect(runs_root: str | Path, experiment: str | None = None,
         "noise": [],
         "transport": [],
     }
-    for run_dir in find_run_dirs(root):
+    for run_dir in run_folders(root):  # config.yaml at any depth
         row, frames = _read_run(run_dir, root, warnings)
         if experiment is not None and row["experiment"] != experiment:
             continue

@@ -20,6 +20,7 @@ from wam.files import atomic_write_bytes
 from . import (
     cost,
     generalization,
+    generalization_page,
     horizontal,
     paper_page,
     provenance,
@@ -35,7 +36,7 @@ from .results import protocol_results, results_dict
 from .tables import OBS_ORDER, success_table
 from .transport_stats import transport_table
 
-MODULES = (paper_page, generalization, water, transport_page, horizontal, provenance)
+MODULES = (paper_page, generalization_page, water, transport_page, horizontal, provenance)
 """The pages, the main page first (``reports/README.md``, then ``reports/<name>.md``)."""
 OWNED = ("README.md", *(f"{name}.md" for name in PAGES), "results.json", "table_success.md",
          "table_success.csv", "table_transport.md", "table_transport.csv", "fig*.png",
