@@ -109,15 +109,22 @@ def _unknown_key(cfg: DictConfig, schema: type) -> str | None:
 
 def _variants(overrides: list[str]) -> list[list[str]]:
     """The override lists to compose: each value of every sweep override in turn (the other
-    sweeps at their first value), or the overrides themselves when nothing sweeps."""
+    sweeps at their first value), or the overrides themselves when nothing sweeps. An
+    ``interval(a,b)`` (the search range of an optimising sweeper, ``hydra/sweeper=optuna``) is
+    checked at both ends."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.core.override_parser.types import IntervalSweep
 
     parsed = OverridesParser.create().parse_overrides(overrides)
     choices: list[list[str]] = []
     for text, o in zip(overrides, parsed, strict=True):
         if o.is_sweep_override() and not o.is_hydra_override():
             key = o.get_key_element()
-            choices.append([f"{key}={v}" for v in o.sweep_string_iterator()])
+            value = o.value()
+            if isinstance(value, IntervalSweep):  # an optimising sweeper's range: both ends
+                choices.append([f"{key}={value.start}", f"{key}={value.end}"])
+            else:
+                choices.append([f"{key}={v}" for v in o.sweep_string_iterator()])
         else:
             choices.append([text])
     firsts = [c[0] for c in choices]

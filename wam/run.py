@@ -242,8 +242,13 @@ def _overrides() -> list[str] | None:
 
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
-def main(cfg: DictConfig) -> None:
-    """Hydra entry point: validate, then train."""
+def main(cfg: DictConfig) -> float:
+    """Hydra entry point: validate, then train.
+
+    Returns:
+        The final evaluation's success rate: the objective a sweeper that optimises maximises
+        (``hydra/sweeper=optuna hydra.sweeper.direction=maximize``, docs/recipe.md).
+    """
     try:
         cfg = validate(cfg)
     except ConfigError as err:
@@ -262,6 +267,7 @@ def main(cfg: DictConfig) -> None:
         sys.exit(BUSY_EXIT)
     if summary is None:
         sys.exit(130)
+    return float(summary["success_rate"])
 
 
 if __name__ == "__main__":
