@@ -1,8 +1,8 @@
 # One training run of wam (python -m wam.run). Every key is typed by wam.config.Config.
 # The defaults are the recommended recipe (docs/recipe.md): algo=perceive (standardised
 # observations, a critic with its own LSTM), the paper's domain on a 0.50 m training square
-# instead of 0.40 m (so the policy meets the test square's edges in training) and the tie-free
-# kernel graph under the Laplacian coordinates. The paper's protocol is the preset
+# instead of 0.40 m (domain=recipe: the policy meets the test square's edges in training) and
+# the tie-free kernel graph under the Laplacian coordinates. The paper's protocol is the preset
 # sweeps/ablation.yaml (algo=fast, domain=paper, the per-step Delaunay graph).
 defaults:
   - wam_schema
@@ -12,7 +12,7 @@ defaults:
   - motion: waves
   - algo: perceive
   - train: default
-  - domain: paper
+  - domain: recipe
   - _self_
   - override hydra/sweeper: range
   - override hydra/job_logging: stdout
@@ -23,8 +23,6 @@ runs_root: runs
 seed: 0
 noise:
   sigma: 0.0
-domain:
-  square: 0.50
 env:
   laplacian_graph: kernel
 

@@ -9,7 +9,5 @@ defaults:
   - override domain: paper
   - _self_
 
-domain:
-  square: null
 env:
   laplacian_graph: step

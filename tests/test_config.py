@@ -357,12 +357,13 @@ def test_launcher_configs_compose(compose_cfg: Callable[..., DictConfig], launch
 @pytest.mark.parametrize("name", sorted(p.stem for p in (CONF_DIR / "domain").glob("*.yaml")))
 def test_every_domain_composes_validates_and_builds(compose_cfg, name: str) -> None:
     """Each ``conf/domain`` option composes, validates and gives a ``Domain`` with its name;
-    ``paper`` randomises nothing beyond the paper's protocol."""
+    ``paper`` and ``recipe`` (its square only wider) randomise nothing beyond the paper's
+    protocol."""
     from wam.config import domain_of
 
     domain = domain_of(validate(compose_cfg(f"domain={name}")))
-    assert domain.name == name
-    assert domain.is_paper == (name == "paper")
+    assert domain.name == ("paper" if name == "recipe" else name)  # the recipe: a wider square
+    assert domain.is_paper == (name in ("paper", "recipe"))
 
 
 def test_a_curriculum_needs_a_randomised_domain(compose_cfg) -> None:
