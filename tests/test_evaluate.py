@@ -214,16 +214,19 @@ def test_a_horizontal_run_is_scored_on_the_three_bodies(monkeypatch: pytest.Monk
                                                          tmp_path: Path) -> None:
     """The horizontal conditions: the standard body keeps its name and seeds (``horizontal``,
     the first condition), slim and stout come beside it."""
+    import pandas as pd
+
     import wam.evaluate as ev
+    from wam.protocols import evaluation
 
     seen: dict[str, dict] = {}
 
     def fake(cfg, model, conditions, batches, episodes, n_envs, vec_env):  # noqa: ANN001
         seen.update(conditions)
-        return ev.pd.DataFrame(columns=["condition", "batch", "episode", "final_linking",
-                                        "success"])
+        return pd.DataFrame(columns=["condition", "batch", "episode", "final_linking",
+                                     "success"])
 
-    monkeypatch.setattr(ev, "success_protocol", fake)
+    monkeypatch.setattr(evaluation, "success_protocol", fake)
     run = tmp_path / "run"
     shutil.copytree(ev.resolve_policy("horizontal-paper-wl-seed2"), run)
     shutil.rmtree(run / "eval", ignore_errors=True)
@@ -250,7 +253,9 @@ def test_success_draws_replay_the_protocol_episodes(monkeypatch: pytest.MonkeyPa
         return [EpisodeRecord(seed=first_seed + k, linking=[0.0], success=False, final_info={},
                               first_obs={}, final_obs={}, observations=[]) for k in range(n)]
 
-    monkeypatch.setattr(ev, "fresh_episodes", fake)
+    from wam.protocols import success
+
+    monkeypatch.setattr(success, "fresh_episodes", fake)
     cfg = validate(OmegaConf.structured(Config))
     conditions = ev.table_conditions("upright")
     assert list(conditions) == ["standard", "slim", "stout"]
@@ -263,3 +268,31 @@ def test_success_draws_replay_the_protocol_episodes(monkeypatch: pytest.MonkeyPa
     replayed = [d["offset_x"] for kwargs, seed, n in calls for d in fresh_draws(kwargs, seed, n)]
     assert list(draws["offset_x"]) == replayed
     assert draws["offset_x"].nunique() == 18 and draws["offset_x"].abs().max() <= 0.2
+
+
+def test_the_protocol_table_covers_every_protocol() -> None:
+    """``wam.protocols.PROTOCOLS`` has a row per name of the schema (``EVAL_PROTOCOLS``, in its
+    order) and the transport; each row's module exists and the scenarios are known ones."""
+    import importlib
+
+    from wam.config import EVAL_PROTOCOLS
+    from wam.protocols import PROTOCOLS, runs_on
+    from wam.sim.scene import SCENARIOS
+
+    assert tuple(PROTOCOLS) == (*EVAL_PROTOCOLS, "transport")
+    for p in PROTOCOLS.values():
+        assert importlib.import_module(p.module) and set(p.scenarios) <= set(SCENARIOS)
+        assert p.command == ("wam.transport" if p.name == "transport" else "wam.evaluate")
+    assert runs_on("success", "horizontal") and not runs_on("floating", "horizontal")
+    assert [n for n in EVAL_PROTOCOLS if not runs_on(n, "horizontal")] == [
+        "floating", "noise", "generalization"]
+
+
+def test_the_old_module_names_are_the_protocol_modules() -> None:
+    """``wam.generalization`` & co. forward to ``wam.protocols`` (one module, not a copy)."""
+    import importlib
+
+    for name in ("generalization", "reach", "video", "transport_protocol",
+                 "transport_pictures"):
+        assert importlib.import_module(f"wam.{name}") is importlib.import_module(
+            f"wam.protocols.{name}")

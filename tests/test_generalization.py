@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from omegaconf import OmegaConf
 
-from wam.generalization import KINDS, load_grid, summarise
+from wam.protocols.generalization import KINDS, load_grid, summarise
 
 CONF = Path(__file__).resolve().parents[1] / "conf" / "generalization"
 
@@ -59,7 +59,7 @@ def test_reachable_is_the_scripted_delta_hold_whatever_the_runs_action() -> None
     """The scripted reference issues delta actions: a run with ``env.action=absolute`` gets
     the same reachable Γ as a delta run (not the script's actions read as postures)."""
     from wam.config import Config, validate
-    from wam.generalization import reachable
+    from wam.protocols.generalization import reachable
 
     grid = load_grid({"centre": {"kind": "interpolation"}})
     frames = []
@@ -87,7 +87,7 @@ def test_episode_draws_are_the_protocol_episodes_draws() -> None:
     from wam.agents.factory import fresh_episodes
     from wam.config import Config, validate
     from wam.envs.domain import RECORD_KEYS
-    from wam.generalization import condition_kwargs, condition_seed, episode_draws
+    from wam.protocols.generalization import condition_kwargs, condition_seed, episode_draws
 
     grid = load_grid({"a": {"kind": "interpolation"},
                       "d": {"kind": "extrapolation", "drift_prob": 1.0,

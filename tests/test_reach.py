@@ -8,8 +8,8 @@ import pytest
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import hold_pose
-from wam.generalization import Condition
-from wam.reach import MAX_PENETRATION, best_hold, condition_env, grid_reach, pose_linking
+from wam.protocols.generalization import Condition
+from wam.protocols.reach import MAX_PENETRATION, best_hold, condition_env, grid_reach, pose_linking
 from wam.sim.baxter import mirror_arm
 from wam.sim.humanoid import make_params
 from wam.sim.motion import MotionParams

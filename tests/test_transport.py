@@ -16,11 +16,11 @@ import pytest
 from wam.config import TransportSettings, output_stem
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
+from wam.protocols.transport_protocol import CSV_COLUMNS, LEGACY_COLUMNS, fill_water, write_csv
 from wam.report.evalfiles import TRANSPORT_FRAMES
 from wam.sim.scene import Scene
 from wam.sim.transport_scene import LIFT_SELF_SUPPORT, TransportScene
 from wam.sim.water import WaterParams
-from wam.transport_protocol import CSV_COLUMNS, LEGACY_COLUMNS, fill_water, write_csv
 
 COLUMNS = CSV_COLUMNS
 Cli = Callable[..., subprocess.CompletedProcess]

@@ -17,7 +17,7 @@ from wam.agents.manifest import resolve_policy  # noqa: E402
 from wam.agents.rollout import deterministic_episode  # noqa: E402
 from wam.config import load_run_config  # noqa: E402
 from wam.envs.holding import HoldingEnv  # noqa: E402
-from wam.video import (  # noqa: E402
+from wam.protocols.video import (  # noqa: E402
     EpisodeVideo,
     TextDrawer,
     count_frames,

@@ -20,11 +20,11 @@ drag and a lift at the default self-support, ``transport_lift-full`` at full wei
 ``transport_lift-ss<percent>`` otherwise (see ``output_stem``), and prints, per body, the
 fraction of Γ-successful holds that also hold physically and the point-biserial correlation of
 final Γ_U with holding. ``video=true`` also records the first body's first episode (hold,
-release, transport) as ``eval/videos/<stem>.mp4`` and a looping ``.gif`` (``wam.video``).
+release, transport) as ``eval/videos/<stem>.mp4`` and a looping ``.gif`` (``wam.protocols.video``).
 
 This module is the command line only (the summary printed); the options' schema and checks are
 ``wam.config`` (``TransportConf``, ``validate_transport``), the protocol
-``wam.transport_protocol`` and the scene ``wam.sim.transport_scene``.
+``wam.protocols.transport_protocol`` and the scene ``wam.sim.transport_scene``.
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ from wam.config import (
     register_schemas,
     validate_transport,
 )
-from wam.transport_protocol import summarize, transport_run
+from wam.protocols.transport_protocol import summarize, transport_run
 
 register_schemas()
 
