@@ -31,7 +31,8 @@ __all__ = ["EVAL_PROTOCOLS", "GRID_KINDS", "Condition", "EvalConf", "Generalizat
            "TransportConf", "TransportSettings", "body_list", "load_grid", "output_stem",
            "register_schemas", "validate_eval", "validate_transport"]
 
-EVAL_PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization", "video", "water")
+EVAL_PROTOCOLS = ("success", "floating", "noise", "controls", "pictures", "generalization", "video",
+                  "water")
 """The protocols of ``python -m wam.evaluate`` (``protocols=[...]``), in the order they run."""
 GRID_KINDS = ("training", "interpolation", "extrapolation")
 """What a generalisation condition is relative to the training domain."""

@@ -2,6 +2,8 @@
 
 - ``success`` (Table II) and ``floating``: ``success.py`` → ``success.csv``;
 - ``noise`` (Fig. 8): ``noise.py`` → ``noise.csv``;
+- ``controls`` (does the policy look: Table II closed against open loop): ``controls.py`` →
+  ``controls.csv``;
 - ``pictures`` (Fig. 4, 7): ``pictures.py`` → ``holds.json``, ``holds/``, ``matrices.npz``;
 - ``generalization`` (the grid, with the reach search ``reach.py``): ``generalization.py`` →
   ``generalization.csv``, ``reachable.csv``;
@@ -49,6 +51,7 @@ PROTOCOLS: dict[str, Protocol] = {p.name: p for p in (
     Protocol("success", "wam.protocols.success", ("success.csv",)),
     Protocol("floating", "wam.protocols.success", ("success.csv",), ("upright",)),
     Protocol("noise", "wam.protocols.noise", ("noise.csv",), ("upright",)),
+    Protocol("controls", "wam.protocols.controls", ("controls.csv",)),
     Protocol("pictures", "wam.protocols.pictures", ("holds.json", "holds/", "matrices.npz")),
     Protocol("generalization", "wam.protocols.generalization",
              ("generalization.csv", "reachable.csv"), ("upright",)),

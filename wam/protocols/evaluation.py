@@ -18,6 +18,7 @@ from wam.config import load_grid
 from wam.files import atomic_write_json
 from wam.protocols import runs_on
 from wam.protocols.common import PICTURE_SEED, load_run, write_csv
+from wam.protocols.controls import controls_protocol
 from wam.protocols.generalization import generalization_protocol, reachable
 from wam.protocols.noise import noise_protocol
 from wam.protocols.pictures import pictures
@@ -59,6 +60,10 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
                                        ecfg.episodes, *envs))
     if frames:
         write_csv(out / "success.csv", pd.concat(frames, ignore_index=True))
+    if selected("controls"):
+        table = {**conditions, **(floating_conditions() if runs_on("floating", scenario) else {})}
+        write_csv(out / "controls.csv", controls_protocol(cfg, model, table, ecfg.episodes,
+                                                          *envs))
     if selected("water"):
         write_csv(out / "water.csv", water_protocol(cfg, model, conditions, ecfg.batches,
                                                     ecfg.episodes, *envs))
