@@ -1,4 +1,4 @@
-"""The generalisation grid and its summary (``wam.generalization``)."""
+"""The generalisation grid and its summary (``wam.protocols.generalization``)."""
 
 from __future__ import annotations
 

@@ -73,7 +73,7 @@ def test_the_old_circle_breaks_both_contracts(graph_builder) -> None:
     ("wam.sim.scene", "wam.envs.holding"),          # the sim asks the env
     ("wam.config.run", "wam.agents.factory"),       # the schema asks the agents
     ("wam.agents.storage", "wam.evaluate"),         # a library asks a command
-    ("wam.transport_protocol", "wam.transport"),    # a protocol asks its command
+    ("wam.protocols.transport_protocol", "wam.transport"),  # a protocol asks its command
     ("wam.evaluate", "wam.report.collect"),         # a command asks the report
 ])
 def test_an_arrow_back_up_breaks_the_layers(graph_builder, importer: str, imported: str) -> None:

@@ -13,11 +13,11 @@ from wam import calibrate, config
 from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
 from wam.envs import ENV_IDS, policy_io, representation
 from wam.envs.reward import RewardParams
+from wam.protocols.transport_protocol import CSV_COLUMNS
 from wam.report import figures, tables, transport_stats
 from wam.sim.humanoid import PRESETS
 from wam.sim.scene import DEFAULT_PLACEMENTS, SCENARIOS
 from wam.sim.transport_scene import TASKS
-from wam.transport_protocol import CSV_COLUMNS
 
 # ``wam.report.collect`` the attribute is the function; the module is this:
 collect_module = importlib.import_module("wam.report.collect")

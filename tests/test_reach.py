@@ -1,4 +1,4 @@
-"""The reach search (``wam.reach``): whether any mirrored hold passes at a placement."""
+"""The reach search (``wam.protocols.reach``): whether any mirrored hold passes at a placement."""
 
 from __future__ import annotations
 

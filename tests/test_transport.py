@@ -1,4 +1,4 @@
-"""Tests of the transport protocol (``wam.transport_protocol``) and its command line
+"""Tests of the transport protocol (``wam.protocols.transport_protocol``) and its command line
 ``python -m wam.transport``; the scene's physics is tested in ``tests/sim``."""
 
 from __future__ import annotations

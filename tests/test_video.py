@@ -1,5 +1,6 @@
-"""Episode videos (``wam.video``): frames sampled from the substeps, MP4 and GIF written and
-read back, numbers unchanged by recording, the evaluate protocol and the transport switch."""
+"""Episode videos (``wam.protocols.video``): frames sampled from the substeps, MP4 and GIF
+written and read back, numbers unchanged by recording, the evaluate protocol and the transport
+switch."""
 
 from __future__ import annotations
 

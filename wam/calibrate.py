@@ -9,7 +9,7 @@ every other water model, ``water["buoyant"][scenario]``, ``wam.sim.water``; ``ho
 the scripted cradle's Γ_H on each still body placed higher or lower, per water model;
 ``cradle_lift`` the scripted cradle lifting each body out of still buoyant water;
 ``grid_reach`` the generalisation grid's conditions where the scripted hold does not pass,
-with the best hold a search finds there, ``wam.reach``) and
+with the best hold a search finds there, ``wam.protocols.reach``) and
 ``calibration_holds.png`` (the scripted holds on the still bodies, one row per scenario, the
 linking in the captions).
 """
@@ -30,9 +30,9 @@ from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.envs.scripted import scripted_policy
 from wam.files import atomic_write_bytes, atomic_write_json
-from wam.generalization import GRID_SEED, load_grid
+from wam.protocols.generalization import GRID_SEED, load_grid
+from wam.protocols.reach import grid_reach
 from wam.provenance import git_commit, machine
-from wam.reach import grid_reach
 from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
@@ -51,7 +51,7 @@ evaluates by default)."""
 
 
 def default_grid_reach() -> dict[str, Any]:
-    """``wam.reach.grid_reach`` on the default generalisation grid, at the grid's seed."""
+    """``wam.protocols.reach.grid_reach`` on the default generalisation grid, at the grid's seed."""
     return grid_reach(load_grid(OmegaConf.load(GRID_CONFIG).conditions), GRID_SEED)
 
 

@@ -134,7 +134,7 @@ def test_weights_only_load_gives_the_actions_of_sb3_load() -> None:
 
 def test_evil_data_never_runs_in_the_api(evil_run: tuple[Path, Path]) -> None:
     from wam.deploy import HoldingController
-    from wam.evaluate import load_run
+    from wam.protocols.common import load_run
 
     run, marker = evil_run
     _, model = load_run(run)

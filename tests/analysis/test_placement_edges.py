@@ -91,13 +91,8 @@ def test_table2_joins_each_episode_with_its_placement(tmp_path: Path,
     the robot here) land in their own placement bands, one column per condition, and the σ = 0
     noise episodes come beside them with their mean final Γ."""
     from wam.agents.factory import fresh_draws
-    from wam.evaluate import (
-        NOISE_SEED,
-        env_kwargs,
-        floating_conditions,
-        success_draws,
-        table_conditions,
-    )
+    from wam.protocols.common import NOISE_SEED, env_kwargs
+    from wam.protocols.success import floating_conditions, success_draws, table_conditions
 
     run = _run(tmp_path / "a" / "seed=0", "wl", draws=False)
     cfg = OmegaConf.structured(Config)

@@ -20,7 +20,7 @@ from omegaconf import OmegaConf
 
 from wam.commands import ArgumentParser
 from wam.config import Config, load_run_config
-from wam.generalization import summarise
+from wam.protocols.generalization import summarise
 
 SHOWN = ("obs.name", "domain.name", "domain.square", "domain.curriculum", "algo.obs_norm",
          "algo.critic", "algo.memory", "algo.n_steps", "algo.batch_size", "algo.n_epochs",

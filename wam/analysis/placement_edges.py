@@ -7,20 +7,20 @@
 
 For every complete run below the folder that has ``eval/generalization.csv`` and the given
 observation mode: the closed-loop episodes of each condition joined with what the domain drew
-for them (``wam.generalization.episode_draws``, replayed from the episodes' reset seeds), binned
-by the person's final placement along x (the placement offset plus the drift; + is away from
-the robot), success pooled over the runs' episodes. Beside them the same bins over the runs' own
-training episodes (``episodes.csv``, the last third: the stochastic policy late in training,
-every draw of the training domain; runs whose ``episodes.csv`` records no draws, as those of
-the paper's domain, have no such column). The runs must have been evaluated on
+for them (``wam.protocols.generalization.episode_draws``, replayed from the episodes' reset
+seeds), binned by the person's final placement along x (the placement offset plus the drift; +
+is away from the robot), success pooled over the runs' episodes. Beside them the same bins over
+the runs' own training episodes (``episodes.csv``, the last third: the stochastic policy late in
+training, every draw of the training domain; runs whose ``episodes.csv`` records no draws, as
+those of the paper's domain, have no such column). The runs must have been evaluated on
 ``conf/generalization/default.yaml`` (its order fixes the seeds).
 
 ``--table2``: the same bins for the success and floating protocols' episodes
 (``eval/success.csv``, Table II's conditions, placement in the paper's square, no drift), the
-draws replayed by ``wam.evaluate.success_draws``; one column per condition.
+draws replayed by ``wam.protocols.success.success_draws``; one column per condition.
 
 ``--reach X ...``: at placement offsets ``(X, 0)`` of the paper's test body, still, the
-scripted hold's physical Γ and the best mirrored pose a search finds (``wam.reach``, as
+scripted hold's physical Γ and the best mirrored pose a search finds (``wam.protocols.reach``, as
 ``wam.calibrate`` runs it on the grid): whether *any* hold exists where a drift leaves the
 person. About 20 s per offset.
 """
@@ -36,7 +36,7 @@ from omegaconf import DictConfig, OmegaConf
 from wam.commands import ArgumentParser
 from wam.config import load_run_config
 from wam.envs.domain import Domain
-from wam.generalization import GRID_SEED, episode_draws, load_grid
+from wam.protocols.generalization import GRID_SEED, episode_draws, load_grid
 
 ROOT = Path(__file__).resolve().parents[2]
 GRID = ROOT / "conf" / "generalization" / "default.yaml"
@@ -71,7 +71,7 @@ def runs_with(root: Path, obs: str, csv_name: str = "generalization.csv") -> lis
 def table2_draws(cfg: DictConfig, rows: pd.DataFrame) -> pd.DataFrame:
     """The replayed draws of a run's ``success.csv`` rows: each protocol call's conditions in
     its order (the order fixes the seeds), batches and episodes as the rows have them."""
-    from wam.evaluate import floating_conditions, success_draws, table_conditions
+    from wam.protocols.success import floating_conditions, success_draws, table_conditions
 
     groups = [table_conditions(str(cfg.scenario.name))]
     if cfg.scenario.name == "upright":
@@ -89,7 +89,7 @@ def noise_episodes(cfg: DictConfig, noise: pd.DataFrame) -> pd.DataFrame:
     """The σ = 0 episodes of a run's ``noise.csv`` (the Fig. 8 protocol) with their final Γ,
     success (final Γ above the run's ``env.linking_ref``) and replayed draws."""
     from wam.agents.factory import fresh_draws
-    from wam.evaluate import NOISE_SEED, env_kwargs
+    from wam.protocols.common import NOISE_SEED, env_kwargs
 
     final = noise[noise["sigma"] == 0.0].groupby("episode")["linking"].last()
     draws = fresh_draws(env_kwargs(cfg, noise_sigma=0.0, body="standard"), NOISE_SEED,
@@ -143,9 +143,9 @@ def print_bands(columns: dict[str, pd.DataFrame]) -> None:
 
 def reach_along_x(offsets: list[float], maxiter: int | None = None) -> pd.DataFrame:
     """Per offset ``(x, 0)`` (m): the scripted hold's physical Γ and the searched pose's
-    kinematic Γ and penetration on the paper's still test body (``wam.reach``; ``maxiter``:
-    its generations, default ``wam.reach.MAXITER`` as the calibration)."""
-    from wam.reach import MAXITER, best_hold, condition_env, scripted_linking
+    kinematic Γ and penetration on the paper's still test body (``wam.protocols.reach``;
+    ``maxiter``: its generations, default ``wam.protocols.reach.MAXITER`` as the calibration)."""
+    from wam.protocols.reach import MAXITER, best_hold, condition_env, scripted_linking
 
     rows = []
     for x in offsets:

@@ -40,7 +40,7 @@ GRID_KINDS = ("training", "interpolation", "extrapolation")
 
 @dataclass
 class GeneralizationConf:
-    """The generalisation grid (``conf/generalization/*.yaml``; ``wam.generalization``):
+    """The generalisation grid (``conf/generalization/*.yaml``; ``wam.protocols.generalization``):
     episodes per condition, control episodes (0: closed loop only) and the conditions, each a
     ``kind`` plus domain keys (checked by ``load_grid``)."""
 

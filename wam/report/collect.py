@@ -27,11 +27,11 @@ import pandas as pd
 import yaml
 
 from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
+from wam.protocols.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
+from wam.protocols.transport_protocol import fill_water
 from wam.provenance import eval_calls
 from wam.runs.folders import run_folders
 from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, lookup, normalised
-from wam.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
-from wam.transport_protocol import fill_water
 
 from .protocols import protocol_of
 

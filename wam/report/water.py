@@ -118,7 +118,7 @@ def cradle_table(root: Path) -> pd.DataFrame:
 def drag_table(root: Path) -> pd.DataFrame:
     """Per run × body × water of the drag (``python -m wam.transport task=drag [water=...]``):
     episodes, Γ-success and held (%), only for runs dragged in more than one water model."""
-    from wam.transport_protocol import fill_water
+    from wam.protocols.transport_protocol import fill_water
 
     rows = []
     for cfg, frame in _transports(root):
