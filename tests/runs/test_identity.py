@@ -39,10 +39,11 @@ PUBLISHED = REPO / "reports" / "runs"
 
 @pytest.fixture(scope="module")
 def cfg_of() -> Iterator[Callable[..., DictConfig]]:
-    """``cfg_of(*overrides)``: the composed and validated ``conf/config.yaml``."""
+    """``cfg_of(*overrides)``: the composed and validated ``conf/paper.yaml`` (the schema's
+    values: the identity's rules do not depend on the recipe's defaults)."""
     register_configs()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        yield lambda *o: validate(compose(config_name="config", overrides=list(o)))
+        yield lambda *o: validate(compose(config_name="paper", overrides=list(o)))
 
 
 @pytest.mark.parametrize("override", [
@@ -97,7 +98,8 @@ def test_every_excluded_key_is_a_schema_key() -> None:
 def test_an_old_config_without_added_keys_has_the_identity_of_its_legacy_values(cfg_of) -> None:
     """An old run (no ``algo.obs_norm``, ``domain``, ... in its config.yaml) is the same run as a
     new one with the values the old one used; adding a key never renames it."""
-    legacy = [f"{k}={v}" for k, v in ADDED_KEYS.items() if k != "domain.name"]
+    legacy = [f"{k}={'null' if v is None else v}" for k, v in ADDED_KEYS.items()
+              if k != "domain.name"]
     new = cfg_of(*legacy)
     old = OmegaConf.to_container(new, resolve=True)
     assert isinstance(old, dict)
