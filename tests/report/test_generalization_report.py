@@ -16,6 +16,7 @@ from wam.report.generalization import (
     generalization_table,
     ordering,
     per_seed,
+    seed_means,
 )
 
 
@@ -78,14 +79,39 @@ def test_table_means_and_sds_over_seeds(root: Path) -> None:
 
 
 def test_ordering_pairs_seeds(root: Path) -> None:
-    result = ordering(collect_generalization(root), "wide")
+    result = ordering(seed_means(collect_generalization(root), set()), "wide")
     # wl: seed 0 (75 + 50) / 2 = 62.5, seed 1 (50 + 25) / 2 = 37.5
-    assert result["mean"]["wl"] == pytest.approx(50.0)
+    assert result["mean"]["wl"]["mean"] == pytest.approx(50.0)
     pair = result["pairs"]["wl-pos"]
     # per seed: wl (62.5, 37.5) vs pos (12.5, 25) -> diffs 50, 12.5
-    assert pair["diff"] == pytest.approx(31.25) and pair["n_seeds"] == 2
+    assert pair["mean"] == pytest.approx(31.25) and pair["n"] == 2
     assert pair["ci95"][0] >= 12.5 - 1e-9 and pair["ci95"][1] <= 50 + 1e-9
-    assert pair["p_first_better"] == 1.0
+    assert result["verdict"] == "no data"  # no W: the ordering of three is not measured
+
+
+def test_seed_means_leave_out_of_reach_conditions(root: Path) -> None:
+    """A condition out of reach counts in no mean: wl seed 0 is then c1's 75 %, not
+    (75 + 50) / 2."""
+    means = seed_means(collect_generalization(root), {"c2"})
+    wl0 = means[(means["base_obs"] == "wl") & (means["seed"] == 0)
+                & (means["trained"] == "wide")].set_index("kind")
+    assert wl0.loc["extrapolation", "success"] == pytest.approx(75.0)
+    assert wl0.loc["grid", "conditions"] == 1
+
+
+def test_reach_of_marks_no_searched_hold_out_of_reach(tmp_path: Path) -> None:
+    """Out of reach only where a search was made and no hold passes; a scripted miss without
+    a search is ``not searched``; a searched hold above the threshold is reachable."""
+    from wam.report.generalization import reach_of
+
+    (tmp_path / "r" / "eval").mkdir(parents=True)
+    pd.DataFrame({"condition": ["a", "b", "c", "d"], "kind": "extrapolation",
+                  "scripted_linking": [2.0, 0.3, 0.9, 1.1]}).to_csv(
+        tmp_path / "r" / "eval" / "reachable.csv", index=False)
+    cal = {"grid_reach": {"b": {"searched": 1.47}, "c": {"searched": 2.2}, "d": {"searched": None}}}
+    reach = reach_of(tmp_path, cal).set_index("condition")["reach"]
+    assert reach.to_dict() == {"a": "reachable", "b": "out of reach", "c": "reachable",
+                               "d": "not searched"}
 
 
 def test_per_seed_has_one_row_per_run_and_condition(root: Path) -> None:
@@ -109,11 +135,15 @@ def test_results_and_markdown_lines(root: Path) -> None:
         (c, d, o) for c in ("c1", "c2") for d, o in (("wide", "wl"), ("wide", "pos"),
                                                      ("paper", "wl"))}
     assert set(res["ordering"]) == {"wide", "wide/extrapolation", "paper", "paper/extrapolation"}
+    wl = {m["kind"]: m for m in res["means"] if m["trained"] == "wide" and m["obs"] == "wl"}
+    assert wl["extrapolation"]["mean"] == pytest.approx(50.0)
+    assert wl["extrapolation"]["seeds"] == {"0": 62.5, "1": 37.5}
     ext = res["targets"]["extrapolation_mean"]
     assert ext["value"] == pytest.approx(50.0) and ext["met"] is False
     text = "\n".join(markdown_lines(res))
     assert "| c1 | extrapolation | wide | W+L | 2 | 62 ± 18 | 50 |" in text
-    assert "- W+L trained on `wide`: 50 % on the extrapolation conditions (worst c2: 38 %)" in text
+    assert ("- W+L trained by `wide`: 50 % on the reachable extrapolation conditions "
+            "(worst c2: 38 %)") in text
     assert "| extrapolation_mean | 50.0 | >= 90 % | 2 | missed |" in text
     assert markdown_lines({})[0].startswith("- No run has a generalisation evaluation")
 
@@ -171,8 +201,8 @@ def test_noise_cost_sentence() -> None:
 
 def test_searched_holds_come_from_the_calibration(root: Path) -> None:
     """``results`` maps the calibration's ``grid_reach`` onto the grid (absent: not searched);
-    the section shows it per row and names the conditions where no searched hold passes, with
-    the `wide` W+L figures over the other extrapolation conditions beside the targets."""
+    a condition where no searched hold passes stays in the grid table, marked out of reach, and
+    is left out of the extrapolation means and targets, and the page says so."""
     from wam.report.generalization import results
     from wam.report.generalization_page import markdown_lines
 
@@ -180,12 +210,20 @@ def test_searched_holds_come_from_the_calibration(root: Path) -> None:
     res = results(root, calibration)
     by = {(r["condition"], r["obs"], r["domain"]): r["searched_linking"] for r in res["grid"]}
     assert by[("c1", "wl", "wide")] is None and by[("c2", "pos", "wide")] == 1.2
+    assert res["out_of_reach"] == ["c2"]
     text = "\n".join(markdown_lines(res))
-    assert "| c2 | extrapolation | wide | W+L | 2 | 38 ± 18 | – | – | – | – | 1.20 |" in text
-    assert ("- No searched hold passes at c2 (best Γ 1.20)" in text
-            and "`wide` W+L reaches 62.5 % (worst c1: 62.5 %)" in text)
+    assert "| c2 | extrapolation | wide | W+L | 2 | 38 ± 18 | – | – | – | – | 1.20 (out of " \
+        "reach) |" in text
+    assert "Out of reach: c2 (best searched hold Γ 1.20 ≤ 1.5)" in text
+    assert "e over the reachable conditions: c2 (out of reach, see above)" in text
+    # the wide W+L extrapolation mean and target over c1 only: seeds 75 and 50
+    assert res["targets"]["extrapolation_mean"]["value"] == pytest.approx(62.5)
+    wl = {m["kind"]: m for m in res["means"] if m["trained"] == "wide" and m["obs"] == "wl"}
+    assert wl["extrapolation"]["mean"] == pytest.approx(62.5)
+    assert wl["extrapolation"]["conditions"] == 1
     assert "`python tools/placement_edges.py reports/runs/wide`." in text
-    # a hold found everywhere (or no calibration): no such sentence
-    assert "No searched hold" not in "\n".join(markdown_lines(results(root)))
-    found = {"grid_reach": {"c2": {"searched": 1.8}}}
-    assert "No searched hold" not in "\n".join(markdown_lines(results(root, found)))
+    # a hold found everywhere (or no calibration): nothing left out
+    for cal in (None, {"grid_reach": {"c2": {"searched": 1.8}}}):
+        res = results(root, cal)
+        assert res["out_of_reach"] == [] and "Out of reach:" not in "\n".join(
+            markdown_lines(res))

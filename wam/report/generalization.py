@@ -6,8 +6,11 @@ read from its ``config.yaml``, never from its folder name) and shown by the repr
 (``obs``) and the training domain (``domain``); two configs of one obs and domain are two rows,
 ``<obs> (<group>)``, never pooled. Per condition and group: the mean ± s.d. over seeds of the
 closed-loop success and of the two controls (open loop, shuffled; only runs that have them),
-and the gap closed − open. The ordering of the representations is a paired bootstrap over
-seeds of the mean closed-loop success over the grid.
+and the gap closed − open. A condition where no searched hold passes (``reach_of``: out of
+reach) stays in the grid table and is left out of every mean over conditions (``seed_means``:
+interpolation, extrapolation, the whole grid), which are distributions over seeds
+(``stats.distribution``) per training (the protocol, else the domain) and representation; the
+ordering of the representations is their paired difference seed by seed.
 """
 
 from __future__ import annotations
@@ -21,13 +24,17 @@ import pandas as pd
 import yaml
 
 from .collect import config_groups
+from .protocols import protocol_of
+from .stats import distribution, ordering_verdict, paired_difference
 from .tables import OBS_LABELS, SUCCESS_THRESHOLD
 from .targets import load_targets
 
-FRAME_COLUMNS = ["experiment", "group", "obs", "domain", "seed", "condition", "kind", "feed",
-                 "episode", "final_linking", "success"]
-BOOTSTRAP_SEED = 0
-BOOTSTRAP_SAMPLES = 2000
+FRAME_COLUMNS = ["experiment", "group", "obs", "base_obs", "domain", "protocol", "trained", "seed",
+                 "condition", "kind", "feed", "episode", "final_linking", "success"]
+"""``obs``: the observation mode, ``<obs> (<group>)`` where two groups share it and the domain
+(``by_config``); ``base_obs``: the mode alone; ``protocol``: ``paper``, ``recipe`` or None
+(``protocols.protocol_of``); ``trained``: the protocol of a run of the paper's domain, else the
+training domain."""
 
 
 def collect_generalization(root: Path) -> pd.DataFrame:
@@ -42,8 +49,11 @@ def collect_generalization(root: Path) -> pd.DataFrame:
         frame = pd.read_csv(csv)
         frame["experiment"] = cfg.get("experiment", "")
         frame["group"] = config_groups(cfg)[0]
-        frame["obs"] = cfg["obs"]["name"]
+        frame["obs"] = frame["base_obs"] = cfg["obs"]["name"]
         frame["domain"] = (cfg.get("domain") or {}).get("name", "paper")
+        frame["protocol"] = protocol_of(cfg)
+        domain = frame["domain"].iloc[0]  # a protocol's runs train on the paper's domain
+        frame["trained"] = (frame["protocol"].iloc[0] if domain == "paper" else None) or domain
         frame["seed"] = int(cfg["seed"])
         frames.append(frame)
     if not frames:
@@ -66,6 +76,7 @@ def per_seed(frame: pd.DataFrame) -> pd.DataFrame:
     """Success (%) per run × condition × feed, with the closed-loop success on the control
     episodes' seeds (``closed_on_controls``) for the gaps."""
     keys = ["domain", "obs", "group", "seed", "condition", "kind"]
+    keys += [k for k in ("base_obs", "trained") if k in frame]
     rows = []
     for key, g in frame.groupby(keys, sort=False):
         row: dict[str, Any] = dict(zip(keys, key, strict=True))
@@ -88,6 +99,7 @@ def generalization_table(frame: pd.DataFrame) -> pd.DataFrame:
     seeds = per_seed(frame)
     rows = []
     keys = ["condition", "kind", "domain", "obs", "group"]
+    keys += [k for k in ("trained", "base_obs") if k in seeds]
     for key, g in seeds.groupby(keys, sort=False):
         row: dict[str, Any] = dict(zip(keys, key, strict=True))
         row["n"] = len(g)
@@ -111,34 +123,23 @@ def generalization_table(frame: pd.DataFrame) -> pd.DataFrame:
     return table.drop(columns=["_c", "_d", "_o"]).reset_index(drop=True)
 
 
-def ordering(frame: pd.DataFrame, domain: str, kind: str | None = None) -> dict[str, Any]:
-    """Mean closed-loop success over the grid (or one ``kind``) per representation, trained on
-    ``domain``, and for each pair a paired bootstrap over seeds (seed ``s`` of one
-    representation paired with seed ``s`` of the other): the 95 % interval of the difference
-    and the share of resamples in which the first is better."""
-    seeds = per_seed(frame)
-    seeds = seeds[seeds["domain"] == domain]
-    if kind is not None:
-        seeds = seeds[seeds["kind"] == kind]
-    means = seeds.groupby(["obs", "seed"])["closed"].mean().unstack("obs")
-    result: dict[str, Any] = {"domain": domain, "kind": kind or "all",
-                              "mean": {o: float(means[o].mean()) for o in means},
-                              "sd": {o: float(means[o].std(ddof=1)) if means[o].count() > 1
-                                     else None for o in means},
-                              "pairs": {}}
-    rng = np.random.default_rng(BOOTSTRAP_SEED)
-    obs = [o for o in OBS_LABELS if o in means]
-    for i, a in enumerate(obs):
-        for b in obs[i + 1:]:
-            diff = (means[a] - means[b]).dropna().to_numpy()
-            if diff.size == 0:
-                continue
-            boot = rng.choice(diff, size=(BOOTSTRAP_SAMPLES, diff.size)).mean(axis=1)
-            result["pairs"][f"{a}-{b}"] = {
-                "diff": float(diff.mean()), "ci95": [float(np.percentile(boot, 2.5)),
-                                                     float(np.percentile(boot, 97.5))],
-                "p_first_better": float((boot > 0).mean()), "n_seeds": int(diff.size)}
-    return result
+def ordering(means: pd.DataFrame, trained: str, kind: str = "grid") -> dict[str, Any]:
+    """The representations trained by ``trained`` (a protocol or a domain) on one ``kind`` of
+    ``seed_means``: each one's distribution over seeds, the paired difference of every pair
+    (seed ``s`` with seed ``s``; ``stats.paired_difference``) and the ordering verdict (W+L >
+    W > P reproduced only when every interval lies above zero). A mode with two configs of
+    that training is left out (two configs are never paired)."""
+    mine = means[(means["trained"] == trained) & (means["kind"] == kind)]
+    single = mine.groupby("base_obs")["group"].nunique() == 1
+    by = {o: {int(s): float(v) for s, v in zip(g["seed"], g["success"], strict=True)}
+          for o, g in mine.groupby("base_obs") if single[o]}
+    obs = [o for o in OBS_LABELS if o in by]
+    pairs = {f"{a}-{b}": paired_difference(by[a], by[b])
+             for i, a in enumerate(obs) for b in obs[i + 1:]}
+    verdict = ordering_verdict(list(pairs.values())) if len(obs) == len(OBS_LABELS) else \
+        "no data"
+    return {"trained": trained, "kind": kind, "mean": {o: distribution(by[o]) for o in obs},
+            "pairs": pairs, "verdict": verdict}
 
 
 def figure_png(table: pd.DataFrame) -> bytes:
@@ -187,6 +188,48 @@ def reachable_table(root: Path) -> pd.DataFrame:
     for csv in sorted(Path(root).rglob("eval/reachable.csv")):
         return pd.read_csv(csv)
     return pd.DataFrame(columns=["condition", "kind", "scripted_linking"])
+
+
+REACH = ("reachable", "out of reach", "not searched")
+"""A condition's reach: a hold passes there (the scripted pose's or a searched one's), none of
+the searched holds passes (``out of reach``: shown, left out of the means), or the scripted
+pose does not pass and no search was made (``not searched``: kept in the means)."""
+
+
+def reach_of(root: Path, calibration: Mapping[str, Any] | None) -> pd.DataFrame:
+    """Per condition of ``reachable.csv``: ``scripted_linking``, ``searched_linking`` (the
+    calibration's ``grid_reach``; NaN: not searched) and ``reach`` (``REACH``)."""
+    table = reachable_table(root)[["condition", "scripted_linking"]]
+    found = {c: r.get("searched") for c, r in ((calibration or {}).get("grid_reach") or {}).items()}
+    extra = [c for c in found if c not in set(table["condition"])]
+    table = pd.concat([table, pd.DataFrame({"condition": extra, "scripted_linking": np.nan})],
+                      ignore_index=True) if extra else table.copy()
+    table["searched_linking"] = [np.nan if found.get(c) is None else float(found[c])
+                                 for c in table["condition"]]
+    best = table[["scripted_linking", "searched_linking"]].max(axis=1)
+    table["reach"] = np.where(best > SUCCESS_THRESHOLD, REACH[0], np.where(
+        table["searched_linking"].notna(), REACH[1], REACH[2]))
+    return table
+
+
+def seed_means(frame: pd.DataFrame, out_of_reach: set[str]) -> pd.DataFrame:
+    """Closed-loop success (%) per run, mean over the reachable conditions of each ``kind``
+    (``interpolation``, ``extrapolation``) and over all of them (``grid``); a condition in
+    ``out_of_reach`` counts in none.
+
+    Returns:
+        Rows ``trained, group, obs, base_obs, seed, kind, success, conditions`` (``conditions``:
+        how many the mean is over).
+    """
+    if frame.empty:
+        return pd.DataFrame(columns=["trained", "group", "obs", "base_obs", "seed", "kind",
+                                     "success", "conditions"])
+    seeds = per_seed(frame)
+    seeds = seeds[~seeds["condition"].isin(out_of_reach)]
+    keys = ["trained", "group", "obs", "base_obs", "seed"]
+    parts = [seeds.assign(kind="grid"), seeds]
+    out = pd.concat(parts).groupby([*keys, "kind"], sort=False)["closed"].agg(["mean", "count"])
+    return out.rename(columns={"mean": "success", "count": "conditions"}).reset_index()
 
 
 def table2_by_seed(root: Path, domain: str) -> pd.DataFrame:
@@ -239,17 +282,31 @@ def results(root: Path, calibration: Mapping[str, Any] | None = None) -> dict[st
     if frame.empty:
         return {}
     table = generalization_table(frame)
-    reach = reachable_table(root).set_index("condition")["scripted_linking"]
-    table["scripted_linking"] = table["condition"].map(reach)
-    searched = {name: row.get("searched")
-                for name, row in ((calibration or {}).get("grid_reach") or {}).items()}
-    table["searched_linking"] = table["condition"].map(
-        lambda c: np.nan if searched.get(c) is None else float(searched[c]))
-    out: dict[str, Any] = {"grid": _records(table), "ordering": {}, "targets": {}}
-    for domain in dict.fromkeys(frame["domain"]):
-        for kind in (None, "extrapolation"):
-            key = domain if kind is None else f"{domain}/{kind}"
-            out["ordering"][key] = ordering(frame, domain, kind)
+    reach = reach_of(root, calibration).set_index("condition")
+    for col in ("scripted_linking", "searched_linking", "reach"):
+        table[col] = table["condition"].map(reach[col])
+    shared = table.groupby(["trained", "base_obs"])["group"].transform("nunique") > 1
+    table["label"] = table["base_obs"].map(lambda o: OBS_LABELS.get(o, o)).where(
+        ~shared, table["obs"])
+    gone = set(reach.index[reach["reach"] == REACH[1]])
+    means = seed_means(frame, gone)
+    rank = {o: i for i, o in enumerate(OBS_LABELS)}
+    means = means.sort_values(["trained", "base_obs"], key=lambda c: c.map(
+        lambda v: rank.get(v, ["paper", "recipe"].index(v) if v in ("paper", "recipe") else 9)),
+        kind="stable")
+    out: dict[str, Any] = {"grid": _records(table), "out_of_reach": sorted(gone),
+                           "means": [], "ordering": {}, "targets": {}}
+    for (trained, obs, group, kind), g in means.groupby(
+            ["trained", "obs", "group", "kind"], sort=False):
+        out["means"].append({"trained": trained, "obs": obs, "group": group, "kind": kind,
+                             "label": table.loc[table["group"] == group, "label"].iloc[0],
+                             "conditions": int(g["conditions"].max()),
+                             **(distribution(dict(zip(g["seed"], g["success"], strict=True)))
+                                or {})})
+    for trained in dict.fromkeys(frame["trained"]):
+        for kind in ("grid", "extrapolation"):
+            key = trained if kind == "grid" else f"{trained}/{kind}"
+            out["ordering"][key] = ordering(means, trained, kind)
     for domain in TABLE2_DOMAINS:
         t2 = table2_by_seed(root, domain)
         out[f"table2_{domain}"] = _records(t2.groupby(["obs", "condition"])["success"].agg(
@@ -257,13 +314,13 @@ def results(root: Path, calibration: Mapping[str, Any] | None = None) -> dict[st
     nz = noise_by_seed(root, "wide")
     out["noise_wide"] = _records(
         nz.groupby(["obs", "sigma"])[["linking", "success"]].mean().reset_index())
-    out["targets"] = _targets(table, t2)  # t2: the wide domain's, the last of TABLE2_DOMAINS
+    out["targets"] = _targets(table[~table["condition"].isin(gone)], t2)  # t2: wide's (last)
     return out
 
 
 def _targets(table: pd.DataFrame, t2: pd.DataFrame) -> dict[str, Any]:
     """The targets of ``wide`` W+L (``targets.yaml`` ``generalization``), each with its value,
-    threshold and verdict."""
+    threshold and verdict (``table``: the reachable conditions' rows)."""
     goals = load_targets()["generalization"]
     TARGET_TABLE2, TARGET_DRIFT_GAP = goals["table2"], goals["drift_gap"]  # noqa: N806
     TARGET_EXTRAPOLATION_MEAN = goals["extrapolation_mean"]  # noqa: N806

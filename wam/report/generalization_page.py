@@ -10,6 +10,7 @@ import pandas as pd
 
 from .generalization import TABLE2_DOMAINS, figure_png
 from .page import Context, Page
+from .summary import PAIR_LABELS, dist_cell
 from .tables import OBS_LABELS, SUCCESS_THRESHOLD
 
 
@@ -51,15 +52,19 @@ def _points(x: float) -> str:
 
 
 def findings(grid: list[dict[str, Any]]) -> list[str]:
-    """One generated sentence per finding: per training domain × representation, the mean
-    closed-loop success on the extrapolation conditions and how much of it the controls take
-    away (open loop: blind to the episode; shuffled: blind to this person)."""
+    """One generated sentence per training × representation: the mean closed-loop success on
+    the reachable extrapolation conditions and how much of it the controls take away (open
+    loop: blind to the episode; shuffled: blind to this person)."""
     frame = pd.DataFrame(grid)
+    frame = frame.assign(trained=frame.get("trained", frame["domain"]))
     lines = []
-    for (domain, obs), g in frame.groupby(["domain", "obs"], sort=False):
-        ext = g[g["kind"] == "extrapolation"]
-        text = (f"- {OBS_LABELS.get(obs, obs)} trained on `{domain}`: "
-                f"{ext['closed_mean'].mean():.0f} % on the extrapolation conditions "
+    frame = frame.assign(label=frame.get("label", frame["obs"].map(lambda o: OBS_LABELS.get(o, o))))
+    for (trained, obs), g in frame.groupby(["trained", "label"], sort=False):
+        ext = g[(g["kind"] == "extrapolation") & (g.get("reach") != "out of reach")]
+        if ext.empty:
+            continue
+        text = (f"- {obs} trained by `{trained}`: "
+                f"{ext['closed_mean'].mean():.0f} % on the reachable extrapolation conditions "
                 f"(worst {ext.loc[ext['closed_mean'].idxmin(), 'condition']}: "
                 f"{ext['closed_mean'].min():.0f} %)")
         if "gap_open_mean" in g and g["gap_open_mean"].notna().any():
@@ -71,12 +76,39 @@ def findings(grid: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+def _reach_cell(r: dict[str, Any]) -> str:
+    search = r.get("searched_linking")
+    text = "–" if search is None else f"{search:.2f}"
+    return f"{text} (out of reach)" if r.get("reach") == "out of reach" else text
+
+
+def means_lines(res: dict[str, Any]) -> list[str]:
+    """The interpolation, extrapolation and whole-grid means over seeds per training and
+    representation, and which conditions they leave out."""
+    rows: dict[tuple[str, str], dict[str, str]] = {}
+    for m in res.get("means") or []:
+        cell = dist_cell(m, 1) + f", {m['conditions']} conditions"
+        rows.setdefault((m["trained"], m["label"]), {})[m["kind"]] = cell
+    gone = res.get("out_of_reach") or []
+    best = {r["condition"]: r.get("searched_linking") for r in res["grid"]}
+    note = ("Out of reach: " + ", ".join(f"{c} (best searched hold Γ {best[c]:.2f} ≤ "
+                                         f"{SUCCESS_THRESHOLD:g})" for c in gone)
+            + ": no searched hold passes there, so the scene puts a full hold out of Baxter's "
+            "reach (as far as the search finds). It stays in the grid table, marked, and is "
+            "left out of every mean below, which are over the reachable conditions."
+            ) if gone else "Every condition is reachable (or not searched): the means are " \
+        "over all of them."
+    header = ["trained by", "obs", "interpolation", "extrapolation", "whole grid"]
+    return ["", "Closed-loop success (%) over the grid's conditions, per seed, then mean [95 % "
+            "bootstrap interval], IQM over seeds:", "", note, "",
+            "| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+            *(f"| `{t}` | {o} | " + " | ".join(
+                v.get(k, "—") for k in ("interpolation", "extrapolation", "grid")) + " |"
+              for (t, o), v in rows.items())]
+
+
 def _sd(sd: float | None) -> str:
     return "–" if sd is None else f"{sd:.1f}"
-
-
-def _pm1(mean: float, sd: float | None) -> str:
-    return f"{mean:.1f} ± {sd:.1f}" if sd is not None else f"{mean:.1f} (one seed)"
 
 
 def page(ctx: Context) -> Page:
@@ -108,26 +140,23 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
              "", "| condition | kind | trained on | obs | n | closed | open | shuffled | gap | "
              "Γ_scripted | Γ_search |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in res["grid"]:
-        scripted, search = r.get("scripted_linking"), r.get("searched_linking")
+        scripted = r.get("scripted_linking")
         lines.append(
-            f"| {r['condition']} | {r['kind']} | {r['domain']} | "
-            f"{OBS_LABELS.get(r['obs'], r['obs'])} | {r['n']} | "
+            f"| {r['condition']} | {r['kind']} | {r.get('trained', r['domain'])} | "
+            f"{r.get('label', OBS_LABELS.get(r['obs'], r['obs']))} | {r['n']} | "
             f"{_pm(r.get('closed_mean'), r.get('closed_sd'))} | "
             f"{_pm(r.get('open_mean'), r.get('open_sd'))} | "
             f"{_pm(r.get('shuffled_mean'), r.get('shuffled_sd'))} | "
             f"{_pm(r.get('gap_open_mean'), r.get('gap_open_sd'))} | "
-            f"{'–' if scripted is None else f'{scripted:.2f}'} | "
-            f"{'–' if search is None else f'{search:.2f}'} |")
-    lines += ["", *findings(res["grid"])]
-    lines += ["", "Ordering of the representations (mean closed-loop success over the "
-              "conditions; paired bootstrap over seeds, 95 % interval of the difference):", ""]
-    for key, o in res["ordering"].items():
-        means = ", ".join(f"{OBS_LABELS.get(k, k)} {_pm1(v, o['sd'][k])}"
-                          for k, v in sorted(o["mean"].items(), key=lambda kv: -kv[1]))
-        pairs = "; ".join(f"{a.replace('-', ' − ')}: {p['diff']:+.1f} [{p['ci95'][0]:+.1f}, "
-                          f"{p['ci95'][1]:+.1f}] (n = {p['n_seeds']})"
-                          for a, p in o["pairs"].items())
-        lines.append(f"- trained on `{key}`: {means}" + (f"; {pairs}" if pairs else ""))
+            f"{'–' if scripted is None else f'{scripted:.2f}'} | {_reach_cell(r)} |")
+    lines += [*means_lines(res), "", *findings(res["grid"])]
+    lines += ["", "Ordering of the representations (closed-loop success, mean over the reachable "
+              "conditions, paired difference seed by seed, 95 % bootstrap interval; reproduced "
+              "only when every interval lies above zero):", ""]
+    for o in res["ordering"].values():
+        pairs = "; ".join(f"{PAIR_LABELS.get(a, a)} {dist_cell(p, 1)}"
+                          for a, p in o["pairs"].items() if p)
+        lines.append(f"- `{o['trained']}`, {o['kind']}: {pairs or 'no pair'}: {o['verdict']}")
     for domain in TABLE2_DOMAINS:
         if not res.get(f"table2_{domain}"):
             continue
@@ -151,39 +180,17 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
             where = f" ({t['condition']})" if "condition" in t else ""
             lines.append(f"| {name} | {t['value']:.1f}{where} | {t['target']} | "
                          f"{t['n_seeds']} | {'met' if t['met'] else 'missed'} |")
-        lines += reach_sentences(res["grid"])
+        lines += reach_sentences(res)
         lines += ["", "- Where a condition's episodes fail, by the person's placement after the "
                   "drift: `python tools/placement_edges.py reports/runs/wide`."]
     return [*lines, ""]
 
 
-def reach_sentences(grid: list[dict[str, Any]]) -> list[str]:
-    """What the reach search says about the extrapolation targets: the conditions where no
-    searched hold passes and the `wide` W+L mean and minimum over the others, beside (not
-    instead of) the targets' values (no lines when every searched condition has a hold).
-
-    Args:
-        grid: the grid rows (``results()["grid"]``).
-    """
-    frame = pd.DataFrame(grid)
-    if "searched_linking" not in frame:
+def reach_sentences(res: dict[str, Any]) -> list[str]:
+    """What the targets leave out: the conditions where no searched hold passes (the targets'
+    extrapolation mean and minimum are over the others); no lines when there is none."""
+    gone = res.get("out_of_reach") or []
+    if not gone:
         return []
-    no_hold = frame[frame["searched_linking"].notna()
-                    & (frame["searched_linking"] <= SUCCESS_THRESHOLD)]
-    if no_hold.empty:
-        return []
-    names = list(dict.fromkeys(no_hold["condition"]))
-    best = no_hold.groupby("condition")["searched_linking"].first()
-    wl = frame[(frame["domain"] == "wide") & (frame["obs"] == "wl")
-               & (frame["kind"] == "extrapolation")]
-    rest = wl[~wl["condition"].isin(names)]
-    text = ("- No searched hold passes at " + ", ".join(f"{c} (best Γ {best[c]:.2f})"
-                                                       for c in names)
-            + ": the scene itself puts a full hold there out of Baxter's reach (as far as "
-            "the search finds), and the extrapolation targets count it.")
-    if len(rest):
-        worst = str(rest.loc[rest["closed_mean"].idxmin(), "condition"])
-        text += (f" Over the other extrapolation conditions `wide` W+L reaches "
-                 f"{rest['closed_mean'].mean():.1f} % (worst {worst}: "
-                 f"{rest['closed_mean'].min():.1f} %); the targets stay as measured above.")
-    return ["", text]
+    return ["", f"- The extrapolation targets are over the reachable conditions: "
+            f"{', '.join(gone)} (out of reach, see above) is left out of them."]

@@ -8,7 +8,7 @@ from typing import Any
 
 import pandas as pd
 
-from . import fmt, groups, summary
+from . import fmt, groups, looks, summary
 from .evalfiles import load_holds, load_matrices, primary_eval_dir
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
 from .page import Context, Page, link, table
@@ -88,7 +88,7 @@ def page(ctx: Context) -> Page:
                  "paper's curves (its bands look like ±1.96 s.d. of single episodes).")
     p.lines += ["## Table II — success rates", "", *_table2(ctx),
                 "Every seed's value of the summary's numbers:", "",
-                *table(["claim", "protocol", "per seed"], seed_rows(res))]
+                *table(["claim", "protocol", "per seed"], seed_rows(res)), *looks.lines(res)]
     eval_dir = primary_eval_dir(col)
     where = eval_dir.parent.relative_to(col.root) if eval_dir is not None else None
     matrices = load_matrices(eval_dir) if eval_dir else None

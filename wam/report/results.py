@@ -7,12 +7,13 @@ transport table: never two configs pooled).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from . import generalization, looks
 from .collect import Collection, missing_runs, sigma_key
 from .fmt import json_num as _num
 from .groups import shown
@@ -202,7 +203,8 @@ def _last_online(online: pd.DataFrame) -> dict[int, float]:
 
 
 def protocol_results(collection: Collection, scenario: str = "upright", body: str = "standard",
-                     sigma: float = 0.0) -> dict[str, Any]:
+                     sigma: float = 0.0,
+                     calibration: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Every claim of the summary as a distribution over seeds (``stats.distribution``), per
     protocol (``protocols``: ``paper``, ``recipe``), over the compared condition's runs.
 
@@ -211,11 +213,21 @@ def protocol_results(collection: Collection, scenario: str = "upright", body: st
         table2_batches: {condition: {mean, std, seed}} (one policy's batch s.d., the paper's
         statistic), noise: {"final_linking_<σ>", "success_<σ>", "linking_drop",
         "success_drop": dist}, online: {obs: dist}, training: {obs: {success, reward: dist}},
-        ordering: {metric: {pairs: {"a-b": paired difference}, verdict}}}}``; a protocol
-        without runs is left out.
+        looks: {obs: {table2, drift: dist}} (the open-loop gap, points), grid: {obs:
+        {interpolation, extrapolation, grid: dist}} (``looks.protocol_rows``), ordering:
+        {metric: {pairs: {"a-b": paired difference}, verdict}}}}`` (metrics: the final
+        evaluation's ``success``, the training ``reward``, ``table2``: the mean over Table II's
+        conditions, ``grid``: over the grid's reachable conditions); a protocol without runs is
+        left out.
+        ``calibration``: its ``grid_reach`` says which grid conditions are out of reach.
     """
     runs = select_runs(collection.complete_runs, scenario, body, sigma)
     out: dict[str, Any] = {}
+    frame = generalization.collect_generalization(collection.root)
+    reach = generalization.reach_of(collection.root, calibration)
+    gone = set(reach["condition"][reach["reach"] == generalization.REACH[1]])
+    grid = (generalization.per_seed(frame) if len(frame) else pd.DataFrame(),
+            generalization.seed_means(frame, gone))
     for protocol in ("paper", "recipe"):
         groups = _protocol_groups(runs, protocol)
         if not groups:
@@ -260,6 +272,9 @@ def protocol_results(collection: Collection, scenario: str = "upright", body: st
             eps = collection.episodes[collection.episodes["group"] == group]
             metrics["reward"][obs] = _by_seed(eps, "reward_mean") if len(eps) else {}
             res["training"][obs] = {m: distribution(v[obs]) for m, v in metrics.items()}
+        rows = looks.protocol_rows(collection, groups, grid)
+        res["looks"], res["grid"] = rows["looks"], rows["grid"]
+        metrics.update(rows["by_seed"])
         comparable = mine["comparison"].nunique() <= 1
         for metric, values in metrics.items():
             pairs = {f"{a}-{b}": paired_difference(values[a], values[b])

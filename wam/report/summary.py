@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from . import fmt
+from .looks import EVALUATE
 from .page import PAGES, link, table
 from .paper import PaperReference
 from .protocols import LABELS
@@ -57,12 +58,40 @@ def _paper_cell(paper: PaperReference, claim: Mapping[str, Any]) -> str:
     return fmt.num(value, _digits(value))
 
 
+def seed_verdict(dist: Mapping[str, Any] | None, goal: float) -> str:
+    """Whether every seed reaches ``goal``: ``every seed ≥ 98: met (10 seeds)`` or ``every
+    seed ≥ 98: missed on seeds 3, 5 (82.8, 90.2)``."""
+    if not dist:
+        return "no data"
+    seeds = {s: v for s, v in dist["seeds"].items()}
+    low = {s: v for s, v in seeds.items() if v < goal}
+    head = f"every seed ≥ {fmt.num(goal, 0)} %: "
+    if not low:
+        return head + f"met ({len(seeds)} seeds)"
+    return head + (f"missed on seed{'s' if len(low) > 1 else ''} {', '.join(low)} "
+                   f"({', '.join(fmt.num(v, 1) for v in low.values())} %)")
+
+
+def _cell(res: Mapping[str, Any] | None, claim: Mapping[str, Any], goal: float | None
+          ) -> tuple[str, str]:
+    """A claim's cell and verdict for one protocol's results."""
+    dist = lookup(res, claim["path"]) if res else None
+    if dist is None and res and claim.get("evaluate"):
+        return "not evaluated", "not evaluated"
+    cell = dist_cell(dist, _digits(goal if goal is not None else (dist or {}).get("mean")))
+    verdict = "—" if goal is None else goal_verdict(dist, goal, bool(claim.get("at_most")))
+    if claim.get("every_seed") is not None:
+        verdict = f"mean {verdict}; {seed_verdict(dist, float(claim['every_seed']))}"
+    return cell, verdict
+
+
 def claim_rows(results: Mapping[str, Any], paper: PaperReference) -> list[list[str]]:
     """One row per claim of ``targets.yaml``: claim, paper, paper protocol, recipe, verdict."""
     protocols = results.get("protocols") or {}
     rows = []
     for claim in load_targets()["claims"]:
         cells, verdicts = [], []
+        goal = None if "ordering" in claim else goal_of(paper, claim)
         for name in LABELS:
             res = protocols.get(name)
             if "ordering" in claim:
@@ -70,18 +99,33 @@ def claim_rows(results: Mapping[str, Any], paper: PaperReference) -> list[list[s
                 cells.append(_ordering_cell(ordering))
                 verdicts.append((ordering or {}).get("verdict", "no data"))
                 continue
-            dist = lookup(res, claim["path"]) if res else None
-            goal = goal_of(paper, claim)
-            cells.append(dist_cell(dist, _digits(goal if goal is not None else
-                                                 (dist or {}).get("mean"))))
-            verdicts.append("—" if goal is None else
-                            goal_verdict(dist, goal, bool(claim.get("at_most"))))
+            cell, verdict = _cell(res, claim, goal)
+            cells.append(cell)
+            verdicts.append(verdict)
         paper_cell = ("W+L > W > P" if "ordering" in claim else _paper_cell(paper, claim))
-        goal = None if "ordering" in claim else goal_of(paper, claim)
         if goal is not None and claim.get("goal") != "paper":
-            paper_cell += f"; goal {'≤' if claim.get('at_most') else '≥'} {fmt.num(goal)}"
+            paper_cell += f"; goal {'≤' if claim.get('at_most') else '≥'} " \
+                          f"{fmt.num(goal, 0 if goal >= 5 and float(goal).is_integer() else 2)}"
+            if claim.get("every_seed") is not None:
+                paper_cell += f" (mean), ≥ {fmt.num(float(claim['every_seed']), 0)} (every seed)"
         rows.append([claim["claim"], paper_cell, *cells, " · ".join(verdicts)])
     return rows
+
+
+def not_evaluated(results: Mapping[str, Any]) -> list[str]:
+    """The command that evaluates each protocol's rows marked ``not evaluated``."""
+    out = []
+    for name, label in LABELS.items():
+        res = (results.get("protocols") or {}).get(name)
+        claims = [c["claim"] for c in load_targets()["claims"] if c.get("evaluate")
+                  and res and lookup(res, c["path"]) is None]
+        if claims:
+            experiments = dict.fromkeys(g.split("/")[0] for g in res["groups"].values())
+            commands = " and ".join(f"`{EVALUATE.format(runs=f'<runs>/{e}')}`"
+                                    for e in experiments)
+            out.append(f"- {label}: {'; '.join(claims)}: not evaluated; {commands} (`<runs>`: "
+                       "the folder the report was made from).")
+    return [*out, *([""] if out else [])]
 
 
 def groups_lines(results: Mapping[str, Any]) -> list[str]:
@@ -149,6 +193,7 @@ def lines(results: Mapping[str, Any], paper: PaperReference,
             "goal is inside it; an ordering is reproduced only when every paired difference's "
             "interval excludes zero (a tie is not met). Runs (config hashes):", "",
             *groups_lines(results), "",
-            *table(header, claim_rows(results, paper)), *horizontal_line(results),
+            *table(header, claim_rows(results, paper)), *not_evaluated(results),
+            *horizontal_line(results),
             *differences(results, versions),
             "Beyond the paper: " + " · ".join(link(name) for name in PAGES) + ".", ""]

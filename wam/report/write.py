@@ -87,7 +87,8 @@ def write_report(
     paper = load_paper_reference() if paper is None else paper
     everything = collection if everything is None else everything
     results = results_dict(collection, paper, expected_obs, expected_seeds, scenario, body, sigma)
-    results["protocols"] = protocol_results(collection, scenario, body, sigma)
+    results["protocols"] = protocol_results(collection, scenario, body, sigma,
+                                            meta.get("calibration"))
     results["generalization"] = generalization.results(everything.root, meta.get("calibration"))
     results["water"] = water.results(everything.root, meta.get("calibration"))
     results["compute"] = cost.results(everything.root)
