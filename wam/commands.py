@@ -68,6 +68,8 @@ COMMANDS = (
             "the diagnosis runs' switches and perception gaps (docs/diagnosis.md)"),
     Command("python -m wam.analysis.compare_runs", "wam.analysis.compare_runs", "argparse",
             "two runs roots side by side: success, Γ, MuJoCo, first differing episode"),
+    Command("python -m wam.analysis.seeds", "wam.analysis.seeds", "argparse",
+            "every seed of a runs folder: Table II, noise cost, open-loop gap, means"),
 )
 """Every command, experiments first, the analyses last."""
 
