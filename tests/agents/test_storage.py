@@ -25,17 +25,19 @@ from sb3_contrib import RecurrentPPO
 
 from wam.agents import storage
 from wam.agents.factory import env_kwargs, make_vec_env
-from wam.agents.manifest import resolve_policy
+from wam.agents.manifest import (
+    check_manifest,
+    read_manifest,
+    resolve_policy,
+    sha256_file,
+    write_manifest,
+)
 from wam.agents.storage import (
     PolicyFileError,
-    check_manifest,
     checkpoint_timesteps,
     load_model,
     load_run_policy,
-    read_manifest,
     read_member,
-    sha256_file,
-    write_manifest,
 )
 from wam.config import load_run_config
 from wam.runs.folders import find_run

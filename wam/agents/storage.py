@@ -22,7 +22,6 @@ to check: it loads as before, then one ``note:`` line on stderr says nothing was
 
 from __future__ import annotations
 
-import hashlib
 import io
 import json
 import sys
@@ -38,15 +37,13 @@ from omegaconf import DictConfig
 from sb3_contrib import RecurrentPPO
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 
-from wam.agents.manifest import SHIPPED_MANIFEST, read_manifest
+from wam.agents.manifest import MODEL_FILE, SHIPPED_MANIFEST, read_manifest, sha256_file
 
 POLICY_MEMBER = "policy.pth"
 OPTIMIZER_MEMBER = "policy.optimizer.pth"
 MAX_MEMBER_BYTES = 64 * 2**20
 """Largest uncompressed ``.pth`` entry read (the paper's policy is ~1 MB, its Adam state ~2 MB);
 a bigger entry is refused before it is decompressed (zip bombs)."""
-MODEL_FILE = "final_model.zip"
-"""A run's final policy (written by ``wam.run``)."""
 MODEL_SHA_KEY = "model_sha256"
 """The ``summary.json`` key of the SHA-256 of ``final_model.zip``, recorded at training."""
 MANIFEST, SUMMARY, UNVERIFIED = "manifest", "summary", "unverified"
@@ -310,113 +307,3 @@ def verify_policy(zip_path: str | Path, manifest: str | Path | None = None) -> s
         raise PolicyHashError(f"{zip_path}: sha256 {digest} differs from {expected} pinned by "
                               f"{where}; refusing to load it (allowed: the file as trained)")
     return kind
-
-
-def sha256_file(path: str | Path) -> str:
-    """Hex SHA-256 of a file's bytes."""
-    digest = hashlib.sha256()
-    with Path(path).open("rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
-def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[str, Any]:
-    """The manifest record of a shipped run: its folder (relative to ``root``), the SHA-256 of
-    its ``final_model.zip``, the scenario, observation, domain and seed of its ``config.yaml``
-    and its training command without the machine's paths and layout
-    (``wam.runs.identity.portable_command``).
-
-    Args:
-        run_dir: the run folder (below ``root``).
-        root: the folder record paths are relative to (the repository).
-        name: the record's name.
-
-    Returns:
-        A record with ``MANIFEST_FIELDS``.
-    """
-    from wam.config import load_run_config
-    from wam.runs.identity import portable_command
-
-    run_dir = Path(run_dir)
-    cfg = load_run_config(run_dir / "config.yaml")
-    summary = run_dir / "summary.json"
-    command = json.loads(summary.read_text()).get("command", "") if summary.exists() else ""
-    command = portable_command(command)
-    return {"name": name, "run_dir": run_dir.resolve().relative_to(Path(root).resolve()).as_posix(),
-            "sha256": sha256_file(run_dir / MODEL_FILE), "scenario": str(cfg.scenario.name),
-            "obs": str(cfg.obs.name), "domain": str(cfg.domain.name), "seed": int(cfg.seed),
-            "command": command}
-
-
-def policy_name(run_dir: str | Path) -> str:
-    """The name a shipped run is picked by: ``<scenario>-<domain>-<obs>`` (``-seed<n>`` unless
-    seed 0), e.g. ``upright-wide-wl``."""
-    from wam.config import load_run_config
-
-    cfg = load_run_config(Path(run_dir) / "config.yaml")
-    name = f"{cfg.scenario.name}-{cfg.domain.name}-{cfg.obs.name}"
-    return name if int(cfg.seed) == 0 else f"{name}-seed{int(cfg.seed)}"
-
-
-def write_manifest(path: str | Path, runs: str | Path, root: str | Path) -> list[dict[str, Any]]:
-    """Pin every ``final_model.zip`` below ``runs`` in the manifest ``path`` (atomically).
-
-    Args:
-        path: the manifest JSON to write.
-        runs: the shipped runs folder; a record's name is ``policy_name`` of its run.
-        root: the folder record paths are relative to.
-
-    Returns:
-        The records written.
-    """
-    from wam.files import atomic_write_json
-
-    runs = Path(runs)
-    records = [manifest_record(z.parent, root, policy_name(z.parent))
-               for z in sorted(runs.rglob(MODEL_FILE))]
-    atomic_write_json(Path(path), {"policies": records})
-    return records
-
-
-def check_manifest(path: str | Path, root: str | Path, runs: str | Path | None = None,
-                   published: str | Path | None = None) -> list[str]:
-    """Problems of the policies below ``runs`` against the manifest (empty list: all match).
-
-    Every ``final_model.zip`` below ``runs`` must be listed and match its SHA-256; every listed
-    policy must exist. Records name their run folder relative to ``root`` (the repository); when
-    the shipped folder ``published`` was copied to ``runs``, pass both and records under
-    ``published`` are looked up in the copy.
-
-    Args:
-        path: the manifest JSON.
-        root: the folder record paths are relative to.
-        runs: the folder to check (default: ``published``, or ``root``).
-        published: the shipped runs folder ``runs`` is a copy of.
-
-    Returns:
-        One line per problem.
-    """
-    root = Path(root)
-    published = Path(published) if published is not None else None
-    runs = Path(runs) if runs is not None else (published or root)
-    problems, listed = [], set()
-    for record in read_manifest(path):
-        where = root / record["run_dir"]
-        if published is not None:
-            try:
-                where = runs / where.resolve().relative_to(published.resolve())
-            except ValueError:
-                problems.append(f"{record['name']}: {record['run_dir']} is not below {published}")
-                continue
-        zip_path = where / MODEL_FILE
-        listed.add(zip_path.resolve())
-        if not zip_path.is_file():
-            problems.append(f"{record['name']}: {zip_path} is missing")
-        elif (digest := sha256_file(zip_path)) != record["sha256"]:
-            problems.append(f"{record['name']}: {zip_path} has sha256 {digest}, the manifest "
-                            f"pins {record['sha256']}")
-    for zip_path in sorted(runs.rglob(MODEL_FILE)):
-        if zip_path.resolve() not in listed:
-            problems.append(f"{zip_path} is not in the manifest {path}")
-    return problems
