@@ -151,21 +151,39 @@ def test_shipped_runs_are_found_by_config_whatever_their_hash(tmp_path: Path) ->
 
 
 def test_evaluation_args_per_run(tmp_path: Path) -> None:
-    """Shipped runs every protocol (upright: with the grid); wide runs Table II, noise and the
-    grid; paper runs Table II and the grid; controls only for seed 0; horizontal no grid."""
+    """Shipped runs every protocol (upright: with the grid); every other run Table II, floating,
+    noise and the grid (the noise row a distribution over seeds); controls only for seed 0;
+    horizontal only the protocols the table runs on it, no grid."""
     runs = _runs(tmp_path / "runs")
     args = reproduce.evaluation_args
     run = {(e, o, s): find_run(runs, {"experiment": e, "obs.name": o, "seed": s})
            for e, o, s in (("horizontal_buoyant_perceive_envs16", "wl", 2), ("ablation", "wl", 0),
                            ("wide", "pos", 0),
                            ("ablation", "w", 3))}
-    assert args(run["horizontal_buoyant_perceive_envs16", "wl", 2], True) == []
-    assert "pictures" in args(run["ablation", "wl", 0], True)[0]
+    assert args(run["horizontal_buoyant_perceive_envs16", "wl", 2], True) == [
+        "protocols=[success,pictures]"]
+    assert args(run["ablation", "wl", 0], True) == [
+        "protocols=[success,floating,noise,pictures,generalization]",
+        f"generalization.control_episodes={reproduce.CONTROL_EPISODES}"]
     assert args(run["wide", "pos", 0], False) == [
         "protocols=[success,floating,noise,generalization]",
         f"generalization.control_episodes={reproduce.CONTROL_EPISODES}"]
     assert args(run["ablation", "w", 3], False) == [
-        "protocols=[success,floating,generalization]", "generalization.control_episodes=0"]
+        "protocols=[success,floating,noise,generalization]", "generalization.control_episodes=0"]
+
+
+def test_the_chain_asks_for_protocols_of_the_table() -> None:
+    """Every protocol the chain asks ``wam.evaluate`` for is a row of ``wam.protocols``'s table
+    run by ``wam.evaluate``; a name outside it is refused."""
+    from wam.protocols import PROTOCOLS
+
+    for names in (reproduce.SHIPPED_PROTOCOLS, reproduce.RUN_PROTOCOLS, ("water",)):
+        assert all(PROTOCOLS[name].command == "wam.evaluate" for name in names)
+    assert reproduce.protocols_arg(("success", "noise"), "horizontal") == "protocols=[success]"
+    with pytest.raises(KeyError):
+        reproduce.protocols_arg(("transport",))
+    with pytest.raises(KeyError):
+        reproduce.protocols_arg(("table2",))
 
 
 @pytest.mark.parametrize("experiment", ["ablation", "wide", "horizontal_buoyant_perceive_envs16"])

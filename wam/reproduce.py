@@ -4,17 +4,17 @@ Presets:
 - ``full``: the observation ablation (3 obs × 5 seeds, 2000 episodes), the horizontal policy
   (``horizontal_buoyant_perceive_envs16``: buoyant water, ``algo=perceive`` with 16 envs,
   15 000 episodes, seed 2; ``horizontal``: the 3000-episode one with the anchor weld, the
-  earlier budget),
-  every evaluation protocol on the W+L seed-0
-  policy and the horizontal policy, transport (drag in the run's water and in buoyant water;
-  lift at the default self-support and at full weight) with the W+L seed-0 policy, the scene
-  calibration, then the compact results are published into ``reports/runs`` and the report is
-  written to ``reports/``.
+  earlier budget), every evaluation protocol on the W+L seed-0 policy and the horizontal
+  policy (``SHIPPED_PROTOCOLS``; every other upright run Table II, floating, noise and the grid,
+  ``RUN_PROTOCOLS``), transport (drag in the run's water and in buoyant water; lift at the
+  default self-support and at full weight) with the W+L seed-0 policy, the scene calibration,
+  then the compact results are published into ``reports/runs`` and the report is written to
+  ``reports/``.
   The generalisation experiments (issue #13): the ``wide`` ablation (``sweeps/wide.yaml``:
   3 obs × 5 seeds trained on the wide domain), every ``wide`` and paper-protocol upright run
   evaluated on the grid (closed loop; the open-loop and shuffled controls for each
-  representation's seed 0) and on the Table II conditions, the noise protocol for the ``wide``
-  runs; the ``wide`` W+L seed-0 policy is shipped beside the paper one.
+  representation's seed 0), on the Table II conditions and with the noise protocol; the ``wide``
+  W+L seed-0 policy is shipped beside the paper one.
   The water experiments (issue #14): the horizontal policy trained in buoyant water and with
   ``algo=perceive`` for 3000 episodes, and with ``algo=fast`` for the shipped budget in either
   water (``WATER_EXPERIMENTS``), the shipped policies' Table II conditions in the other
@@ -43,8 +43,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from wam.agents.manifest import check_manifest, write_manifest
 from wam.commands import ArgumentParser
 from wam.files import atomic_write_json
+from wam.protocols import PROTOCOLS, runs_on
 from wam.provenance import git_commit, machine
 from wam.runs.folders import find_run, matching_runs, read_config
 from wam.runs.sweeps import sweep_file_jobs
@@ -54,7 +56,7 @@ ROOT = Path(__file__).resolve().parent.parent
 REPORTS = ROOT / "reports"
 PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
-"""SHA-256 of every shipped policy (``wam.agents.storage.check_manifest``)."""
+"""SHA-256 of every shipped policy (``wam.agents.manifest.check_manifest``)."""
 EVAL_RUNS = ({"experiment": "ablation", "obs.name": "wl", "seed": 0},
              {"experiment": "horizontal_buoyant_perceive_envs16", "obs.name": "wl", "seed": 2},
              {"experiment": "wide", "obs.name": "wl", "seed": 0})
@@ -70,6 +72,12 @@ EXPERIMENTS = ("ablation", "horizontal_buoyant_perceive_envs16", "horizontal", "
 """The experiments the chain trains (``sweeps/<name>.yaml`` each)."""
 GRID_EXPERIMENTS = ("ablation", "wide")
 """Upright experiments whose every run is evaluated on the generalisation grid."""
+SHIPPED_PROTOCOLS = ("success", "floating", "noise", "pictures", "generalization")
+"""The protocols of a shipped policy (``EVAL_RUNS``), names of ``wam.protocols.PROTOCOLS``,
+each asked for where the table says it runs (the horizontal policy: Table II and pictures)."""
+RUN_PROTOCOLS = ("success", "floating", "noise", "generalization")
+"""The protocols of every other run the chain evaluates (each seed of ``GRID_EXPERIMENTS``):
+Table II, floating, noise and the grid, so each is a distribution over seeds."""
 CONTROL_EPISODES = 50
 """Episodes of the open-loop and shuffled controls, for each representation's seed 0."""
 DEFAULT_JOBS = 2
@@ -161,8 +169,6 @@ def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]
                runs / ".reproduce" / time.strftime("%Y%m%d-%H%M%S") if jobs > 1 else None)
     report_runs = runs
     if preset == "full":
-        from wam.agents.storage import write_manifest  # torch: only where needed
-
         publish(runs, PUBLISHED)
         write_manifest(MANIFEST, PUBLISHED, ROOT)
         report_runs = PUBLISHED
@@ -208,7 +214,8 @@ def experiment_stages(preset: str, runs: Path, experiment: str, jobs: int = 1) -
     for where, run in zip(wheres, shipped, strict=True):
         # the Table II conditions in the other water model (not in --check)
         stages.append(Stage("evaluate water", ["-m", "wam.evaluate", f"run_dir='{run}'",
-                                               "protocols=[water]", *eval_extra], str(run)))
+                                               protocols_arg(("water",)), *eval_extra],
+                            str(run)))
         if where is EVAL_RUNS[0]:
             stages += [Stage(stage, args, str(run))
                        for stage, args in transport_stages(preset, run)]
@@ -219,22 +226,32 @@ def experiment_stages(preset: str, runs: Path, experiment: str, jobs: int = 1) -
     return stages
 
 
+def protocols_arg(names: tuple[str, ...], scenario: str | None = None) -> str:
+    """``protocols=[...]`` of ``wam.evaluate`` for ``names`` (``wam.protocols.PROTOCOLS``;
+    with ``scenario``, only those the table runs on it).
+
+    Raises:
+        KeyError: a name that is not an evaluation protocol of the table.
+    """
+    for name in names:
+        if PROTOCOLS[name].command != "wam.evaluate":
+            raise KeyError(f"{name!r} is not a protocol of wam.evaluate")
+    kept = [name for name in names if scenario is None or runs_on(name, scenario)]
+    return f"protocols=[{','.join(kept)}]"
+
+
 def evaluation_args(run_dir: Path, shipped: bool) -> list[str]:
-    """The protocols of a run of the chain (its scenario, experiment and seed read from its
-    config): the shipped policies every protocol (horizontal: the defaults; upright ones the
-    grid too); the ``wide`` runs Table II,
-    floating, noise and the grid; the paper-protocol runs Table II, floating and the grid; the
-    controls for seed 0."""
+    """The protocols of a run of the chain (its scenario and seed read from its config):
+    ``SHIPPED_PROTOCOLS`` for a shipped policy, ``RUN_PROTOCOLS`` for every other run, each
+    where ``wam.protocols.PROTOCOLS`` runs it; with the grid, its controls for seed 0."""
     config = read_config(run_dir)
-    experiment, seed = config.get("experiment"), int(config.get("seed", 0))
-    controls = [f"generalization.control_episodes={CONTROL_EPISODES if seed == 0 else 0}"]
-    if (config.get("scenario") or {}).get("name") == "horizontal":
-        return []
-    if shipped:
-        return ["protocols=[success,floating,noise,pictures,generalization]", *controls]
-    if experiment == "wide":
-        return ["protocols=[success,floating,noise,generalization]", *controls]
-    return ["protocols=[success,floating,generalization]", *controls]
+    scenario = str((config.get("scenario") or {}).get("name", "upright"))
+    names = SHIPPED_PROTOCOLS if shipped else RUN_PROTOCOLS
+    args = [protocols_arg(names, scenario)]
+    if "generalization" in names and runs_on("generalization", scenario):
+        seed = int(config.get("seed", 0))
+        args.append(f"generalization.control_episodes={CONTROL_EPISODES if seed == 0 else 0}")
+    return args
 
 
 def transport_stages(preset: str, run_dir: Path) -> list[tuple[str, list[str]]]:
@@ -253,8 +270,6 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT, jobs: int = 1) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         runs = Path(tmp) / "runs"
         shutil.copytree(PUBLISHED, runs)
-        from wam.agents.storage import check_manifest  # torch: only where needed
-
         try:
             problems = check_manifest(MANIFEST, ROOT, runs, PUBLISHED)
         except ValueError as err:
