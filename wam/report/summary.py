@@ -80,7 +80,7 @@ def _cell(res: Mapping[str, Any] | None, claim: Mapping[str, Any], goal: float |
         return "not evaluated", "not evaluated"
     cell = dist_cell(dist, _digits(goal if goal is not None else (dist or {}).get("mean")))
     verdict = "—" if goal is None else goal_verdict(dist, goal, bool(claim.get("at_most")))
-    if claim.get("every_seed") is not None:
+    if claim.get("every_seed") is not None and dist:
         verdict = f"mean {verdict}; {seed_verdict(dist, float(claim['every_seed']))}"
     return cell, verdict
 
