@@ -96,7 +96,7 @@ the last bits of a sum): recorded when the CPU has them."""
 
 def _cpuinfo() -> tuple[str, set[str]]:
     """The CPU model name and feature flags from ``/proc/cpuinfo`` (Linux; empty elsewhere)."""
-    model, flags = "", set()
+    model, flags = "", set[str]()
     try:
         text = Path("/proc/cpuinfo").read_text()
     except OSError:
