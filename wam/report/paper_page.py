@@ -27,8 +27,11 @@ def _shown(ctx: Context, key: str) -> Any:
 
 def seed_rows(results: Mapping[str, Any]) -> list[list[str]]:
     """Every seed's value of every claim with a distribution, per protocol."""
-    rows = []
+    rows, seen = [], set()
     for claim in load_targets()["claims"]:
+        if tuple(claim.get("path") or ()) in seen:  # a target on a number already listed
+            continue
+        seen.add(tuple(claim.get("path") or ()))
         for name, label in LABELS.items():
             dist = lookup((results.get("protocols") or {}).get(name), claim.get("path") or [])
             if dist and "seeds" in dist:
