@@ -67,3 +67,8 @@ def json_num(x: Any) -> float | None:
         return None
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+EVALUATE_CONTROLS = ("python -m wam.evaluate \"run_dir='{runs}'\" "
+                     "\"protocols=[generalization,controls]\"")
+"""The command that evaluates the open-loop controls (``{runs}``: the runs folder)."""

@@ -20,14 +20,14 @@ from typing import Any
 
 import pandas as pd
 
+from . import fmt
 from .collect import Collection
 from .stats import distribution
 
 TABLE2 = ("standard", "slim", "stout", "floating")
 DRIFT = ("i_drift", "e_drift")
 GRID_KINDS = ("interpolation", "extrapolation", "grid")
-EVALUATE = "python -m wam.evaluate \"run_dir='{runs}'\" \"protocols=[generalization,controls]\""
-"""The command that evaluates the rows of this module (``{runs}``: the runs folder)."""
+EVALUATE = fmt.EVALUATE_CONTROLS
 
 
 def controls_gap(frame: pd.DataFrame) -> float:

@@ -11,7 +11,6 @@ from collections.abc import Mapping
 from typing import Any
 
 from . import fmt
-from .looks import EVALUATE
 from .page import PAGES, link, table
 from .paper import PaperReference
 from .protocols import LABELS
@@ -121,7 +120,7 @@ def not_evaluated(results: Mapping[str, Any]) -> list[str]:
                   and res and lookup(res, c["path"]) is None]
         if claims:
             experiments = dict.fromkeys(g.split("/")[0] for g in res["groups"].values())
-            commands = " and ".join(f"`{EVALUATE.format(runs=f'<runs>/{e}')}`"
+            commands = " and ".join(f"`{fmt.EVALUATE_CONTROLS.format(runs=f'<runs>/{e}')}`"
                                     for e in experiments)
             out.append(f"- {label}: {'; '.join(claims)}: not evaluated; {commands} (`<runs>`: "
                        "the folder the report was made from).")
