@@ -126,14 +126,19 @@ def test_publish_copies_only_the_chains_experiments(tmp_path: Path) -> None:
     (shipped / "eval" / "success.csv").write_text("x\n")
     (shipped / "final_model.zip").write_bytes(b"zip")
     (shipped / "checkpoints").mkdir()
-    (dest / "stale").mkdir(parents=True)
+    (dest / "ablation" / "stale").mkdir(parents=True)  # a chain experiment's old run: replaced
+    (dest / "recipe" / "kept" / "seed=0").mkdir(parents=True)  # not the chain's: kept
+    (dest / "recipe" / "kept" / "seed=0" / "summary.json").write_text("{}")
     reproduce.publish(runs, dest)
-    published = sorted(p.parent.relative_to(dest) for p in dest.rglob("summary.json"))
+    published = sorted(p.parent.relative_to(dest) for p in dest.rglob("summary.json")
+                       if p.parts[len(dest.parts)] in reproduce.EXPERIMENTS)
     assert published == sorted(p.parent.relative_to(PUBLISHED)
-                               for p in PUBLISHED.rglob("summary.json"))
+                               for p in PUBLISHED.rglob("summary.json")
+                               if p.parts[len(PUBLISHED.parts)] in reproduce.EXPERIMENTS)
+    assert (dest / "recipe" / "kept" / "seed=0" / "summary.json").is_file()
     copied = dest / shipped.relative_to(runs)
     assert (copied / "final_model.zip").is_file() and (copied / "eval" / "success.csv").is_file()
-    assert not (copied / "checkpoints").exists() and not (dest / "stale").exists()
+    assert not (copied / "checkpoints").exists() and not (dest / "ablation" / "stale").exists()
     assert sorted(p.parent for p in dest.rglob("final_model.zip")) == [copied]
 
 

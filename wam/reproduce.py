@@ -136,7 +136,9 @@ def experiment_runs(runs: Path, experiments: tuple[str, ...]) -> list[Path]:
 def publish(runs: Path, dest: Path) -> None:
     """Copy the compact results of every complete run of the chain's experiments
     (``EXPERIMENTS``, not other runs that share ``runs``) into ``dest`` (policies only for
-    ``EVAL_RUNS``, which ``--check`` re-evaluates), replacing what was there."""
+    ``EVAL_RUNS``, which ``--check`` re-evaluates), replacing what was there of those
+    experiments; the published experiments the chain does not train (e.g. ``recipe``, run once
+    from its own preset) are kept."""
     tmp = dest.with_name(dest.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     shipped = set(shipped_runs(runs))
@@ -150,6 +152,10 @@ def publish(runs: Path, dest: Path) -> None:
             shutil.copytree(run / "eval", out / "eval")
         if run in shipped and (run / "final_model.zip").exists():
             shutil.copy2(run / "final_model.zip", out / "final_model.zip")
+    tmp.mkdir(parents=True, exist_ok=True)
+    for kept in (sorted(dest.iterdir()) if dest.is_dir() else []):
+        if kept.is_dir() and kept.name not in EXPERIMENTS and not (tmp / kept.name).exists():
+            shutil.copytree(kept, tmp / kept.name)
     shutil.rmtree(dest, ignore_errors=True)
     tmp.rename(dest)
 
