@@ -97,8 +97,8 @@ LINKING_TOLERANCE = 1e-3
 SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "seed=0", "algo.n_envs=2", "algo.n_steps=10",
                "algo.batch_size=20", "algo.n_epochs=2", "train.final_eval_episodes=4"]
 SMOKE_EVAL = ["batches=1", "episodes=4", "n_envs=2"]
-SMOKE_TRANSPORT = ["episodes=2", "bodies=[standard]"]
-SMOKE_GRID = ["generalization.episodes=2", "generalization.control_episodes=2"]
+SMOKE_TRANSPORT, SMOKE_GRID = (["episodes=2", "bodies=[standard]"],
+                               ["generalization.episodes=2", "generalization.control_episodes=2"])
 TRANSPORTS = (("transport drag", ["task=drag"]),
               ("transport drag buoyant", ["task=drag", "water=buoyant"]),
               ("transport lift", ["task=lift"]),
@@ -136,9 +136,8 @@ def experiment_runs(runs: Path, experiments: tuple[str, ...]) -> list[Path]:
 def publish(runs: Path, dest: Path) -> None:
     """Copy the compact results of every complete run of the chain's experiments
     (``EXPERIMENTS``, not other runs that share ``runs``) into ``dest`` (policies only for
-    ``EVAL_RUNS``, which ``--check`` re-evaluates), replacing what was there of those
-    experiments; the published experiments the chain does not train (e.g. ``recipe``, run once
-    from its own preset) are kept."""
+    ``EVAL_RUNS``, which ``--check`` re-evaluates), replacing those experiments' folders; the
+    others (e.g. ``recipe``, run once from its preset) are kept."""
     tmp = dest.with_name(dest.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     shipped = set(shipped_runs(runs))
@@ -153,8 +152,8 @@ def publish(runs: Path, dest: Path) -> None:
         if run in shipped and (run / "final_model.zip").exists():
             shutil.copy2(run / "final_model.zip", out / "final_model.zip")
     tmp.mkdir(parents=True, exist_ok=True)
-    for kept in (sorted(dest.iterdir()) if dest.is_dir() else []):
-        if kept.is_dir() and kept.name not in EXPERIMENTS and not (tmp / kept.name).exists():
+    for kept in (p for p in (dest.iterdir() if dest.is_dir() else ()) if p.is_dir()):
+        if kept.name not in EXPERIMENTS and not (tmp / kept.name).exists():
             shutil.copytree(kept, tmp / kept.name)
     shutil.rmtree(dest, ignore_errors=True)
     tmp.rename(dest)
