@@ -78,8 +78,7 @@ each asked for where the table says it runs (the horizontal policy: Table II and
 RUN_PROTOCOLS = ("success", "floating", "noise", "generalization")
 """The protocols of every other run the chain evaluates (each seed of ``GRID_EXPERIMENTS``):
 Table II, floating, noise and the grid, so each is a distribution over seeds."""
-CONTROL_EPISODES = 50
-"""Episodes of the open-loop and shuffled controls, for each representation's seed 0."""
+CONTROL_EPISODES = 50  # episodes of the open-loop and shuffled controls, each obs's seed 0
 DEFAULT_JOBS = 2
 """Stage processes at a time: the 2-core machine's cores (one process keeps ~1.4 busy; two
 trainings at once take 0.79 of their serial time, three 0.77; ``wam.stages``)."""
