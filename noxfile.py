@@ -69,10 +69,11 @@ def bench(session: nox.Session) -> None:
 @nox.session
 def report(session: nox.Session) -> None:
     """Regenerate reports/ (figures, tables, results.json, README) from the committed runs in
-    reports/runs, or from another runs root given as ``-- --runs DIR``."""
+    reports/runs; ``-- --runs DIR`` makes DIR's report in DIR/report, evaluating what its
+    figures lack (``python -m wam.report --help``: ``--budget quick``, ``--no-evaluate``)."""
     _install(session)
-    args = session.posargs or ["--runs", "reports/runs"]
-    session.run("python", "-m", "wam.report", *args, "--out", "reports", env=ENV)
+    args = session.posargs or ["--runs", "reports/runs", "--out", "reports"]
+    session.run("python", "-m", "wam.report", *args, env=ENV)
 
 
 @nox.session

@@ -171,17 +171,16 @@ def chain(preset: str, runs: Path, out: Path, jobs: int = 1) -> dict[str, float]
         stages += join(trains, functools.partial(experiment_stages, preset, runs, name, jobs))
     run_stages(stages, jobs, timings, ROOT,
                runs / ".reproduce" / time.strftime("%Y%m%d-%H%M%S") if jobs > 1 else None)
-    report_runs = runs
     if preset == "full":
         publish(runs, PUBLISHED)
         write_manifest(MANIFEST, PUBLISHED, ROOT)
-        report_runs = PUBLISHED
         atomic_write_json(out / "reproduction.json", {
             "stages": timings, "wall_s": time.perf_counter() - t0, "jobs": jobs,
             "note": f"`python -m wam.reproduce --jobs {jobs}` at {commit} on {machine()}; "
             "stage wall times (summed over a stage's processes, which ran up to "
             f"{jobs} at a time) and the chain's wall time, before the report stage."})
-    _run("report", ["-m", "wam.report", "--runs", str(report_runs), "--out", str(out)], timings)
+    _run("report", ["-m", "wam.report", "--no-evaluate", "--runs",  # the chain evaluated
+                    str(PUBLISHED if preset == "full" else runs), "--out", str(out)], timings)
     return timings
 
 
@@ -293,8 +292,8 @@ def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT, jobs: int = 1) -> int:
                                                  *(IN_PROCESS_EVAL if jobs > 1 else [])],
                                     str(run)))
         run_stages(stages, jobs, timings, ROOT, Path(tmp) / "logs" if jobs > 1 else None)
-        _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports"],
-             timings)
+        _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports",
+                        "--no-evaluate"], timings)
         fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())
     problems = compare(committed, fresh, tolerance_pct)
     for line in problems:

@@ -1,6 +1,12 @@
-"""CLI: ``python -m wam.report --runs runs --out reports``.
+"""CLI: ``python -m wam.report --runs runs/<experiment>`` (the user's flow after a sweep).
 
-Collects the run directories, writes figures, tables, results.json and README.md. Exit codes:
+Runs the evaluations the paper's figures need where a run lacks them (``evaluate_missing``:
+success and floating on every run, noise on the W+L runs, pictures on one W+L run; cached in
+each run's ``eval/``, two processes at a time; ``--budget quick`` for a quick look,
+``--no-evaluate`` to report only what is there), then writes figures, tables, results.json and
+the pages. The report goes to ``<runs>/report/``; only the committed runs (``reports/runs``)
+default to the committed report ``reports/``, and a default that would fall inside
+``reports/`` for other runs is refused (``--out reports`` writes there on purpose). Exit codes:
 0 report written; 2 bad arguments or no complete runs (nothing written).
 """
 
@@ -20,19 +26,33 @@ from typing import Any
 from wam.commands import ArgumentParser
 from wam.provenance import git_commit
 
-from .collect import collect
+from . import evaluate_missing
+from .collect import Collection, collect
 from .results import parse_seeds
 from .tables import OBS_ORDER
 from .write import write_report
 
 RUN_FIRST = "python -m wam.run -m obs=wl,w,pos seed=0-4"
+REPORTS = Path(__file__).resolve().parents[2] / "reports"
+"""The committed report (made from ``reports/runs`` only, unless ``--out`` says otherwise)."""
 
 
 def _parser() -> ArgumentParser:
     p = ArgumentParser(prog="python -m wam.report", description="Build the reproduction report.")
     p.add_argument("--runs", default="runs",
                    help="a folder of runs at any depth: runs, runs/<experiment>, ... (runs)")
-    p.add_argument("--out", default="reports", help="output directory (default: reports)")
+    p.add_argument("--out", default=None,
+                   help="output directory (default: <runs>/report; reports for reports/runs)")
+    p.add_argument("--budget", default="paper",
+                   help="evaluation budget: paper (5x100, the paper's protocol), quick (1x20) "
+                   "or BxE batches x episodes (default: paper)")
+    p.add_argument("--no-evaluate", action="store_true",
+                   help="run no evaluation: report only what the runs' eval/ hold")
+    p.add_argument("--jobs", type=int, default=2, help="evaluations at once (default: 2)")
+    p.add_argument("--n-envs", type=int, default=8,
+                   help="environments per evaluation (default: 8)")
+    p.add_argument("--dry-run", action="store_true",
+                   help="list the evaluations that would run, and stop")
     p.add_argument(
         "--expected-obs",
         default=",".join(OBS_ORDER),
@@ -53,6 +73,26 @@ def _parser() -> ArgumentParser:
 def _fail(message: str) -> int:
     print(f"python -m wam.report: {message}", file=sys.stderr)
     return 2
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    return path.resolve() == folder.resolve() or folder.resolve() in path.resolve().parents
+
+
+def _collect(runs_root: Path, experiment: str | None) -> tuple[Collection, Collection]:
+    """Every run of every domain, and those of the paper's domain."""
+    everything = collect(runs_root, experiment=experiment, domain=None)
+    if (everything.runs["domain"] == "paper").all():
+        return everything, everything
+    return everything, collect(runs_root, experiment=experiment)
+
+
+def default_out(runs_root: Path) -> Path:
+    """``reports`` for the committed runs (``reports/runs``), else ``<runs>/report``."""
+    for reports in (REPORTS, Path("reports")):
+        if runs_root.resolve() == (reports / "runs").resolve():
+            return reports
+    return runs_root / "report"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -87,21 +127,51 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"error: --runs {args.runs!r} is not a directory; allowed: an existing runs "
             "folder of runs at any depth (runs, runs/<experiment>, one config or one run)"
         )
-    out = Path(args.out)
+    if args.jobs < 1 or args.n_envs < 1:
+        return _fail(f"error: --jobs {args.jobs} / --n-envs {args.n_envs}: allowed: integers "
+                     ">= 1")
+    try:
+        budget = evaluate_missing.parse_budget(args.budget)
+    except ValueError:
+        return _fail(f"error: --budget {args.budget!r}: allowed: paper (5x100), quick (1x20) "
+                     "or BxE such as 2x50")
+    out = Path(args.out) if args.out is not None else default_out(runs_root)
+    if args.out is None and out == runs_root / "report" and any(
+            _inside(out, reports) for reports in (REPORTS, Path("reports"))):
+        return _fail(f"error: the default --out {str(out)!r} is inside the committed reports/ "
+                     "(made from reports/runs only); give --out reports to write there, or "
+                     "another --out")
     if out.exists() and not out.is_dir():
         return _fail(
             f"error: --out {args.out!r} is a file; allowed: a directory (created if absent)"
         )
 
-    everything = collect(runs_root, experiment=args.experiment, domain=None)
-    paper_domain = everything.runs["domain"] == "paper"
-    collection = collect(runs_root, experiment=args.experiment) if not paper_domain.all() \
-        else everything
+    everything, collection = _collect(runs_root, args.experiment)
     if not everything.runs["complete"].any():
         where = f"{args.runs!r}" + (f" (experiment {args.experiment!r})" if args.experiment else "")
         return _fail(
             f"no complete runs under {where}: run `{RUN_FIRST}` (or `nox -s reproduce`) first"
         )
+
+    ran = 0
+    if not args.no_evaluate:
+        todo, without_model = evaluate_missing.plan(runs_root, collection.complete_runs, budget,
+                                                    args.scenario, args.body, sigma)
+        print(f"[report] {len(todo)} evaluation(s) missing at budget {budget.text()}"
+              + (f"; {len(without_model)} run(s) lack one but have no model (reported as they "
+                 "are)" if without_model else ""), flush=True)
+        if args.dry_run:
+            for item in todo:
+                print(" ".join(f'"{a}"' if "'" in a else shlex.quote(a) for a in [
+                    "python", *evaluate_missing.command(runs_root / item.run, item, budget,
+                                                        args.n_envs)]))
+            return 0
+        evaluate_missing.run(runs_root, todo, budget, args.n_envs, args.jobs)
+        ran = len(todo)
+        if todo:
+            everything, collection = _collect(runs_root, args.experiment)
+    elif args.dry_run:
+        return 0
 
     meta: dict[str, Any] = {
         "command": shlex.join(["python", "-m", "wam.report", *argv]),
@@ -113,6 +183,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         path = out / f"{name}.json"
         if path.exists():
             meta[name] = json.loads(path.read_text())
+    meta["evaluations"] = evaluate_missing.budget_line(
+        runs_root, collection.complete_runs, None if args.no_evaluate else budget, ran,
+        args.scenario, args.body, sigma)
     meta["wall_time_s"] = time.perf_counter() - start
     written = write_report(
         collection,

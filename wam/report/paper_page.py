@@ -70,6 +70,8 @@ def page(ctx: Context) -> Page:
     res, col = ctx.results, ctx.collection
     versions = next((v for v in col.complete_runs["versions"] if isinstance(v, dict)), {})
     p = Page("README", TITLE, [*summary.lines(res, ctx.paper, versions)])
+    if ctx.meta.get("evaluations"):  # the budget of Table II, Fig. 8, Fig. 4/7 (wam.report)
+        p.lines += [str(ctx.meta["evaluations"]), ""]
     training = groups.names(list((_shown(ctx, "training") or {}).values()))
     p.lines += [f"## Fig. 6 — training ({training})", ""]
     if not col.episodes.empty:
