@@ -13,6 +13,15 @@ from types import ModuleType
 
 import pytest
 
+from hypothesis import settings as _hypothesis_settings
+
+# The suite draws the same hypothesis examples on every run and machine (derandomize), so CI
+# answers for the code, not for a lucky draw; run `pytest --hypothesis-profile=explore` to
+# search new examples.
+_hypothesis_settings.register_profile("ci", derandomize=True)
+_hypothesis_settings.register_profile("explore", derandomize=False)
+_hypothesis_settings.load_profile("ci")
+
 REPO_ROOT = Path(__file__).resolve().parents[1]
 TOOLS = REPO_ROOT / "tools"
 

@@ -183,7 +183,7 @@ def test_missing_run_dir_fails_with_one_line(cli: Cli, tmp_path: Path) -> None:
 
 def test_unknown_protocol_fails_with_one_line(cli: Cli, tmp_path: Path) -> None:
     check_one_line_error(cli("evaluate", f"run_dir={quoted(tmp_path)}", "protocols=[foo]"),
-                         "protocols='foo'", "success, floating, noise, pictures")
+                         "protocols='foo'", "success, floating, noise, controls, pictures")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -288,11 +288,12 @@ def test_the_protocol_table_covers_every_protocol() -> None:
         "floating", "noise", "generalization"]
 
 
-def test_the_old_module_names_are_the_protocol_modules() -> None:
-    """``wam.generalization`` & co. forward to ``wam.protocols`` (one module, not a copy)."""
-    import importlib
+def test_the_old_module_names_are_gone() -> None:
+    """The protocols live in ``wam.protocols`` only (issue 27: no forwarding copies at the
+    top of ``wam/``)."""
+    import importlib.util
 
     for name in ("generalization", "reach", "video", "transport_protocol",
                  "transport_pictures"):
-        assert importlib.import_module(f"wam.{name}") is importlib.import_module(
-            f"wam.protocols.{name}")
+        assert importlib.util.find_spec(f"wam.{name}") is None
+        assert importlib.util.find_spec(f"wam.protocols.{name}") is not None

@@ -252,8 +252,9 @@ def test_cli_cradle_records_the_arm_load(tiny_run: Any, cli: Cli, tmp_path: Path
     assert proc.returncode == 0, proc.stderr
     frame = pd.read_csv(run_dir / "eval" / "transport.csv")
     assert frame["task"].tolist() == ["cradle"]
-    # negative down to −reserve: a person pushed under carries more than their weight
-    assert -WaterParams().reserve <= frame["arm_share"].iloc[0] <= 1.0
+    # negative down to −reserve: a person pushed under carries more than their weight (the
+    # share is a ratio of float sums: the bound holds to rounding, 1e-12)
+    assert -WaterParams().reserve - 1e-12 <= frame["arm_share"].iloc[0] <= 1.0
     assert 0.0 <= frame["torque_share"].iloc[0] <= 1.0 + 1e-6
 
 

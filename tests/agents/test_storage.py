@@ -318,11 +318,12 @@ def test_committed_manifest_pins_the_shipped_policies() -> None:
 
     where = dict(zip(("upright-paper-wl", "horizontal-paper-wl-seed2", "upright-wide-wl"),
                      EVAL_RUNS, strict=True))
+    # the chain's shipped runs, and the recipe's seed 0 (its own preset, run once)
+    where["upright-recipe-wl"] = {"experiment": "recipe", "obs.name": "wl", "seed": 0}
     assert {r["name"]: r["run_dir"] for r in records} == {
         name: find_run(REPO / "reports" / "runs", w).relative_to(REPO).as_posix()
         for name, w in where.items()}
-    assert {r["name"] for r in records} == {"upright-paper-wl", "horizontal-paper-wl-seed2",
-                                            "upright-wide-wl"}
+    assert all(r["rule"].startswith("seed 0") == (r["seed"] == 0) for r in records)
     assert check_manifest(REPO / "reports" / "policies.json", REPO,
                           published=REPO / "reports" / "runs") == []
 

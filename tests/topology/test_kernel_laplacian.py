@@ -18,11 +18,15 @@ POINTS = arrays(np.float64, st.tuples(st.integers(2, 40), st.just(3)),
 
 
 def reference(points: np.ndarray, h: float) -> np.ndarray:
-    """Point-by-point loop: δ_i = Σ_j w_ij (p_i − p_j) / Σ_j w_ij, w_ij = exp(−d²/(2h²))."""
+    """Point-by-point loop: δ_i = Σ_j w_ij (p_i − p_j) / Σ_j w_ij, w_ij = exp(−d²/(2h²)),
+    each row's weights scaled by exp(d_min²/(2h²)) (it cancels; without it a row of far points
+    underflows to 0/0)."""
     out = np.zeros_like(points)
     for i, p in enumerate(points):
-        w = np.array([np.exp(-np.sum((p - q) ** 2) / (2 * h * h)) if j != i else 0.0
-                      for j, q in enumerate(points)])
+        d2 = [float(np.sum((p - q) ** 2)) for q in points]
+        low = min(d for j, d in enumerate(d2) if j != i)
+        w = np.array([np.exp(-(d - low) / (2 * h * h)) if j != i else 0.0
+                      for j, d in enumerate(d2)])
         out[i] = (w[:, None] * (p - points)).sum(0) / w.sum()
     return out
 

@@ -76,6 +76,12 @@ def sha256_file(path: str | Path) -> str:
     return digest.hexdigest()
 
 
+SHIPPING_RULE = "seed 0: the rule stated before training (the first seed, never the best score)"
+NOT_BY_RULE = ("another seed than 0: chosen by its final evaluation among the seeds trained, "
+               "not by the rule (issue #28 trains every seed)")
+"""The ``rule`` a manifest record states for how its seed was chosen."""
+
+
 def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[str, Any]:
     """The manifest record of a shipped run: its folder (relative to ``root``), the SHA-256 of
     its ``final_model.zip``, the scenario, observation, domain and seed of its ``config.yaml``
@@ -101,7 +107,7 @@ def manifest_record(run_dir: str | Path, root: str | Path, name: str) -> dict[st
     return {"name": name, "run_dir": run_dir.resolve().relative_to(Path(root).resolve()).as_posix(),
             "sha256": sha256_file(run_dir / MODEL_FILE), "scenario": str(cfg.scenario.name),
             "obs": str(cfg.obs.name), "domain": str(cfg.domain.name), "seed": int(cfg.seed),
-            "command": command}
+            "rule": SHIPPING_RULE if int(cfg.seed) == 0 else NOT_BY_RULE, "command": command}
 
 
 def policy_name(run_dir: str | Path) -> str:
