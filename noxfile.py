@@ -29,9 +29,10 @@ def _install(session: nox.Session) -> None:
 
 @nox.session
 def tests(session: nox.Session) -> None:
-    """The default test suite (fast tests; slow ones are in the ``slow`` session)."""
+    """The default test suite (fast tests; slow ones are in the ``slow`` session), on two
+    worker processes (pytest-xdist: the machine's two cores)."""
     _install(session)
-    session.run("pytest", "-q", "-p", "no:cacheprovider", *session.posargs, env=ENV)
+    session.run("pytest", "-q", "-p", "no:cacheprovider", "-n", "2", *session.posargs, env=ENV)
 
 
 @nox.session

@@ -118,7 +118,7 @@ def not_evaluated(results: Mapping[str, Any]) -> list[str]:
         res = (results.get("protocols") or {}).get(name)
         claims = [c["claim"] for c in load_targets()["claims"] if c.get("evaluate")
                   and res and lookup(res, c["path"]) is None]
-        if claims:
+        if claims and res is not None:
             experiments = dict.fromkeys(g.split("/")[0] for g in res["groups"].values())
             commands = " and ".join(f"`{fmt.EVALUATE_CONTROLS.format(runs=f'<runs>/{e}')}`"
                                     for e in experiments)
