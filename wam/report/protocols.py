@@ -15,23 +15,12 @@ import functools
 from pathlib import Path
 from typing import Any
 
-from wam.runs.identity import EXCLUDED, normalised
+from wam.runs.identity import EXCLUDED, flat, normalised
 
 CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
 PROTOCOLS = {"paper": "paper", "recipe": "config"}
 """Protocol name → its config in ``conf/``."""
 LABELS = {"paper": "paper protocol", "recipe": "recipe"}
-
-
-def flat(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """``{"a.b": value}`` of a nested dict (lists are values)."""
-    out: dict[str, Any] = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            out.update(flat(value, f"{prefix}{key}."))
-        else:
-            out[f"{prefix}{key}"] = value
-    return out
 
 
 @functools.lru_cache(maxsize=1)

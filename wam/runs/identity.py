@@ -183,11 +183,12 @@ def portable_command(command: str) -> str:
     return " ".join(kept)
 
 
-def _flat(tree: Mapping[str, Any], prefix_: str = "") -> dict[str, Any]:
+def flat(tree: Mapping[str, Any], prefix_: str = "") -> dict[str, Any]:
+    """``{"a.b": value}`` of a nested mapping (lists are values)."""
     out: dict[str, Any] = {}
     for key, value in tree.items():
         if isinstance(value, Mapping):
-            out.update(_flat(value, f"{prefix_}{key}."))
+            out.update(flat(value, f"{prefix_}{key}."))
         else:
             out[f"{prefix_}{key}"] = value
     return out
@@ -199,8 +200,8 @@ def _text(value: Any) -> str:
 
 def differences(cfg: DictConfig | Mapping[str, Any]) -> list[str]:
     """``key=value`` of every identity key whose value is not the schema's default."""
-    default = _flat(identity(OmegaConf.structured(Config)))
-    return [f"{k}={_text(v)}" for k, v in _flat(identity(cfg)).items()
+    default = flat(identity(OmegaConf.structured(Config)))
+    return [f"{k}={_text(v)}" for k, v in flat(identity(cfg)).items()
             if k not in default or default[k] != v]
 
 
