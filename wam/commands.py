@@ -22,6 +22,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import NoReturn
 
 
@@ -81,6 +82,19 @@ class ArgumentParser(argparse.ArgumentParser):
         """Print ``<prog>: error: <message> (see --help)`` and exit with code 2."""
         print(f"{self.prog}: error: {message} (see --help)", file=sys.stderr)
         sys.exit(2)
+
+
+def runs_folder(text: str) -> Path:
+    """An ``argparse`` type: ``text`` as the path of an existing folder of runs.
+
+    Raises:
+        argparse.ArgumentTypeError: not a folder (``ArgumentParser.error`` prints it as one
+            line and exits with code 2).
+    """
+    path = Path(text)
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} is not a folder; allowed: a folder of runs")
+    return path
 
 
 def listing() -> str:

@@ -36,7 +36,9 @@ def test_rows_are_recomputed_from_the_eval_files(tmp_path: Path) -> None:
 
 
 def test_bad_folder_and_empty_folder_exit_2(tmp_path: Path, capsys) -> None:
-    assert main([str(tmp_path / "absent")]) == 2
+    with pytest.raises(SystemExit) as exit_info:
+        main([str(tmp_path / "absent")])
+    assert exit_info.value.code == 2
     assert main([str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 2 and all(line.startswith("error: ") for line in err)
+    assert len(err) == 2 and "is not a folder" in err[0] and err[1].startswith("error: ")

@@ -94,9 +94,11 @@ def test_migrate_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     assert len(run_folders(tmp_path)) == 3 and migrate(tmp_path, dry_run=True).moved
     assert runs_main(["migrate", str(tmp_path)]) == 0
     assert capsys.readouterr().out.splitlines()[-1] == "3 moved, 0 in place already, 0 not moved"
-    assert runs_main(["migrate", str(tmp_path / "nope")]) == 2
+    with pytest.raises(SystemExit) as exit_info:
+        runs_main(["migrate", str(tmp_path / "nope")])
+    assert exit_info.value.code == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("error: PATH ") and "not a directory" in err
+    assert err.count("\n") == 1 and "error: argument path: " in err and "is not a folder" in err
 
 
 def test_find_run_by_config() -> None:

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from wam.commands import ArgumentParser
+from wam.commands import ArgumentParser, runs_folder
 from wam.config import load_run_config
 
 CONDITIONS = ("standard", "slim", "stout", "floating")
@@ -86,16 +86,12 @@ def markdown(frame: pd.DataFrame) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """The command line; returns the exit code (2: not a folder, or no evaluated run)."""
+    """The command line; returns the exit code (2: no evaluated run; a path that is not a folder
+    exits with 2 in the argument parser)."""
     p = ArgumentParser(prog="python -m wam.analysis.seeds", description=__doc__.split("\n")[0])
-    p.add_argument("runs", help="a folder of runs (e.g. reports/runs/recipe)")
+    p.add_argument("runs", type=runs_folder, help="a folder of runs (e.g. reports/runs/recipe)")
     args = p.parse_args(list(sys.argv[1:] if argv is None else argv))
-    root = Path(args.runs)
-    if not root.is_dir():
-        print(f"error: runs={args.runs!r} is not a folder; allowed: a folder of runs",
-              file=sys.stderr)
-        return 2
-    frame = seed_table(root)
+    frame = seed_table(args.runs)
     if frame.empty:
         print(f"error: no evaluated run (eval/success.csv) below {args.runs}; evaluate first: "
               f"python -m wam.evaluate \"run_dir='{args.runs}'\"", file=sys.stderr)

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 
-from wam.commands import ArgumentParser
+from wam.commands import ArgumentParser, runs_folder
 
 from .migrate import migrate
 
@@ -20,15 +19,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m wam.runs", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
     m = sub.add_parser("migrate", help="move old-layout runs into their config's folders")
-    m.add_argument("path", help="a folder of runs (any depth)")
+    m.add_argument("path", type=runs_folder, help="a folder of runs (any depth)")
     m.add_argument("--dry-run", action="store_true", help="only print what would move")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-    root = Path(args.path)
-    if not root.is_dir():
-        print(f"error: PATH {args.path!r} is not a directory; allowed: a folder of runs",
-              file=sys.stderr)
-        return 2
-    result = migrate(root, dry_run=args.dry_run)
+    result = migrate(args.path, dry_run=args.dry_run)
     verb = "would move" if args.dry_run else "moved"
     for old, new in result.moved:
         print(f"{verb} {old} -> {new}")
