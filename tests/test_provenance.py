@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 from pathlib import Path
 
@@ -61,3 +62,51 @@ def test_cpu_without_cpuinfo_says_unknown(monkeypatch, tmp_path) -> None:
     monkeypatch.setattr(provenance.platform, "processor", lambda: "")
     out = provenance.cpu()
     assert out["model"] == "unknown" and out["simd"] == "unknown"
+
+
+def test_pin_kernels_sets_unset_pins_and_keeps_a_users_choice(monkeypatch) -> None:
+    """On an AVX2+FMA CPU every ``KERNEL_PINS`` entry is set where unset; a value already in the
+    environment wins; ``cpu()`` records the pins in effect."""
+    import wam
+    from wam import provenance
+
+    monkeypatch.setattr(wam, "_has_avx2_fma", lambda: True)
+    for key in wam.KERNEL_PINS:
+        monkeypatch.delenv(key, raising=False)
+    monkeypatch.setenv("MKL_CBWR", "COMPATIBLE")
+    pins = wam.pin_kernels()
+    assert pins["MKL_CBWR"] == "COMPATIBLE"
+    assert pins["ATEN_CPU_CAPABILITY"] == "avx2"
+    assert set(pins) == set(wam.KERNEL_PINS)
+    assert "MKL_CBWR=COMPATIBLE" in provenance.cpu()["kernel_pins"]
+
+
+def test_pin_kernels_leaves_other_cpus_alone(monkeypatch) -> None:
+    import wam
+    from wam import provenance
+
+    monkeypatch.setattr(wam, "_has_avx2_fma", lambda: False)
+    for key in wam.KERNEL_PINS:
+        monkeypatch.delenv(key, raising=False)
+    assert wam.pin_kernels() == {}
+    assert all(key not in os.environ for key in wam.KERNEL_PINS)
+    assert provenance.cpu()["kernel_pins"] == "none"
+
+
+def test_pins_are_in_effect_in_a_fresh_command() -> None:
+    """A ``python -m wam...`` process sees the pins before torch picks its kernels (this CPU
+    permitting): torch reports the pinned capability."""
+    import subprocess
+    import sys
+
+    import wam
+
+    code = ("import wam, os, torch; print(os.environ.get('ATEN_CPU_CAPABILITY'), "
+            "torch.backends.cpu.get_cpu_capability())")
+    env = {k: v for k, v in os.environ.items() if k not in wam.KERNEL_PINS}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, check=True).stdout.split()
+    if wam._has_avx2_fma():
+        assert out == ["avx2", "AVX2"]
+    else:
+        assert out[0] == "None"

@@ -114,10 +114,15 @@ def _cpuinfo() -> tuple[str, set[str]]:
 def cpu() -> dict[str, str]:
     """The CPU a run's numbers were computed on: model, architecture, the SIMD extensions it
     has (``SIMD_FLAGS``) and the kernels torch dispatches to (``torch`` capability), so that two
-    runs that differ in the last bits can be told apart by their machines."""
+    runs that differ in the last bits can be told apart by their machines, and the kernel pins
+    in effect (``wam.KERNEL_PINS``: ``name=value`` each, or ``none``)."""
+    from wam import KERNEL_PINS
+
     model, flags = _cpuinfo()
+    pins = [f"{key}={os.environ[key]}" for key in KERNEL_PINS if key in os.environ]
     out = {"model": model or platform.processor() or "unknown", "arch": platform.machine(),
-           "simd": " ".join(f for f in SIMD_FLAGS if f in flags) or "unknown"}
+           "simd": " ".join(f for f in SIMD_FLAGS if f in flags) or "unknown",
+           "kernel_pins": " ".join(pins) or "none"}
     try:
         import torch
 
