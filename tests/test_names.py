@@ -14,7 +14,7 @@ from wam.agents.logs import EPISODE_FIELDS, EVAL_FIELDS
 from wam.envs import ENV_IDS, policy_io, representation
 from wam.envs.reward import RewardParams
 from wam.protocols.transport_protocol import CSV_COLUMNS
-from wam.report import figures, tables, transport_stats
+from wam.report import figures, stats, transport
 from wam.sim.humanoid import PRESETS
 from wam.sim.scene import DEFAULT_PLACEMENTS, SCENARIOS
 from wam.sim.transport_scene import TASKS
@@ -30,21 +30,21 @@ def test_every_per_scenario_table_covers_the_scenarios() -> None:
 
 
 def test_every_per_obs_mode_table_covers_the_modes() -> None:
-    assert tables.OBS_ORDER == tuple(representation.OBS_MODES)
-    for table in (tables.OBS_LABELS, figures.OBS_COLORS):
+    assert stats.OBS_ORDER == tuple(representation.OBS_MODES)
+    for table in (stats.OBS_LABELS, figures.OBS_COLORS):
         assert set(table) == set(representation.OBS_MODES), table
 
 
 def test_report_conditions_start_with_the_body_presets() -> None:
-    assert tables.CONDITIONS[: len(PRESETS)] == tuple(PRESETS)
+    assert stats.CONDITIONS[: len(PRESETS)] == tuple(PRESETS)
 
 
 def test_success_threshold_is_the_reward_reference() -> None:
-    assert tables.SUCCESS_THRESHOLD == RewardParams.linking_ref == config.EnvConf.linking_ref
+    assert stats.SUCCESS_THRESHOLD == RewardParams.linking_ref == config.EnvConf.linking_ref
 
 
 def test_csv_columns_read_are_the_columns_written() -> None:
     assert collect_module.TRANSPORT_COLUMNS == list(CSV_COLUMNS)
     assert collect_module.OUTCOME_FIELDS == EPISODE_FIELDS[:len(collect_module.OUTCOME_FIELDS)]
     assert collect_module.EVAL_FIELDS is EVAL_FIELDS
-    assert transport_stats.TRANSPORT_TASKS == TASKS
+    assert transport.TRANSPORT_TASKS == TASKS

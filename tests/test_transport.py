@@ -17,7 +17,7 @@ from wam.config import TransportSettings, output_stem
 from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
 from wam.protocols.transport_protocol import CSV_COLUMNS, LEGACY_COLUMNS, fill_water, write_csv
-from wam.report.evalfiles import TRANSPORT_FRAMES
+from wam.report.transport import TRANSPORT_FRAMES
 from wam.sim.scene import Scene
 from wam.sim.transport_scene import LIFT_SELF_SUPPORT, TransportScene
 from wam.sim.water import WaterParams

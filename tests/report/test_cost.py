@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 
 from wam.provenance import eval_calls
-from wam.report import cost
+from wam.report import provenance
+from wam.report.collect import collect
 
 
 def _run(root: Path, experiment: str, name: str, train_s: float, meta: object | None) -> Path:
@@ -44,26 +45,26 @@ def test_recorded_compute_sums_per_experiment(tmp_path: Path) -> None:
     _run(tmp_path, "ablation", "c", 20.0, None)
     _run(tmp_path, "ablation", "d", float("nan"), {"wall_time_s": None})
     (tmp_path / "ablation" / "e" / "seed=0").mkdir(parents=True)  # no config, no summary
-    table = cost.recorded_compute(tmp_path).set_index("experiment")
+    table = provenance.recorded_compute(collect(tmp_path, domain=None)).set_index("experiment")
     assert table.loc["wide"].to_dict() == {"runs": 2, "train_s": 150.0, "eval_s": 47.0,
                                            "eval_calls": 3}
     assert table.loc["ablation"].to_dict() == {"runs": 2, "train_s": 20.0, "eval_s": 0.0,
                                                "eval_calls": 1}
-    res = cost.results(tmp_path)
+    res = provenance.compute(collect(tmp_path, domain=None))
     assert res["total_s"] == pytest.approx(217.0)
-    lines = cost.markdown_lines(res)
+    lines = provenance.compute_lines(res)
     assert "| wide | 2 | 2.5 | 0.8 | 3 |" in lines
     assert any(line.startswith("Total 3.6 min serial, within the 150-minute target")
                for line in lines)
 
 
 def test_recorded_compute_without_runs(tmp_path: Path) -> None:
-    assert cost.recorded_compute(tmp_path).empty
-    assert cost.results(tmp_path) == {}
-    assert cost.markdown_lines({}) == []
+    assert provenance.recorded_compute(collect(tmp_path, domain=None)).empty
+    assert provenance.compute(collect(tmp_path, domain=None)) == {}
+    assert provenance.compute_lines({}) == []
 
 
 def test_over_the_target_is_said(tmp_path: Path) -> None:
     _run(tmp_path, "wide", "a", 151 * 60.0, None)
-    assert any("over the 150-minute target" in line
-               for line in cost.markdown_lines(cost.results(tmp_path)))
+    res = provenance.compute(collect(tmp_path, domain=None))
+    assert any("over the 150-minute target" in line for line in provenance.compute_lines(res))

@@ -10,14 +10,16 @@ import pandas as pd
 import pytest
 import yaml
 
+from wam.report.collect import collect
+from wam.report.figures import generalization_bars
 from wam.report.generalization import (
     collect_generalization,
-    figure_png,
     generalization_table,
     ordering,
     per_seed,
     seed_means,
 )
+from wam.report.page import png as png_of
 
 
 def fake_run(root: Path, name: str, obs: str, domain: str, seed: int,
@@ -59,14 +61,14 @@ def root(tmp_path: Path) -> Path:
 
 
 def test_collect_reads_configs_at_any_depth_and_skips_incomplete(root: Path) -> None:
-    frame = collect_generalization(root)
+    frame = collect_generalization(collect(root, domain=None))
     groups = set(zip(frame["domain"], frame["obs"], frame["seed"], strict=True))
     assert groups == {("wide", "wl", 0), ("wide", "wl", 1), ("wide", "pos", 0),
                       ("wide", "pos", 1), ("paper", "wl", 0)}
 
 
 def test_table_means_and_sds_over_seeds(root: Path) -> None:
-    table = generalization_table(collect_generalization(root)).set_index(
+    table = generalization_table(collect_generalization(collect(root, domain=None))).set_index(
         ["condition", "domain", "obs"])
     row = table.loc[("c1", "wide", "wl")]
     assert row["n"] == 2
@@ -79,7 +81,7 @@ def test_table_means_and_sds_over_seeds(root: Path) -> None:
 
 
 def test_ordering_pairs_seeds(root: Path) -> None:
-    result = ordering(seed_means(collect_generalization(root), set()), "wide")
+    result = ordering(seed_means(collect_generalization(collect(root, domain=None)), set()), "wide")
     # wl: seed 0 (75 + 50) / 2 = 62.5, seed 1 (50 + 25) / 2 = 37.5
     assert result["mean"]["wl"]["mean"] == pytest.approx(50.0)
     pair = result["pairs"]["wl-pos"]
@@ -92,7 +94,7 @@ def test_ordering_pairs_seeds(root: Path) -> None:
 def test_seed_means_leave_out_of_reach_conditions(root: Path) -> None:
     """A condition out of reach counts in no mean: wl seed 0 is then c1's 75 %, not
     (75 + 50) / 2."""
-    means = seed_means(collect_generalization(root), {"c2"})
+    means = seed_means(collect_generalization(collect(root, domain=None)), {"c2"})
     wl0 = means[(means["base_obs"] == "wl") & (means["seed"] == 0)
                 & (means["trained"] == "wide")].set_index("kind")
     assert wl0.loc["extrapolation", "success"] == pytest.approx(75.0)
@@ -104,33 +106,31 @@ def test_reach_of_marks_no_searched_hold_out_of_reach(tmp_path: Path) -> None:
     a search is ``not searched``; a searched hold above the threshold is reachable."""
     from wam.report.generalization import reach_of
 
-    (tmp_path / "r" / "eval").mkdir(parents=True)
-    pd.DataFrame({"condition": ["a", "b", "c", "d"], "kind": "extrapolation",
-                  "scripted_linking": [2.0, 0.3, 0.9, 1.1]}).to_csv(
-        tmp_path / "r" / "eval" / "reachable.csv", index=False)
+    reachable = pd.DataFrame({"condition": ["a", "b", "c", "d"], "kind": "extrapolation",
+                              "scripted_linking": [2.0, 0.3, 0.9, 1.1]})  # eval/reachable.csv
     cal = {"grid_reach": {"b": {"searched": 1.47}, "c": {"searched": 2.2}, "d": {"searched": None}}}
-    reach = reach_of(tmp_path, cal).set_index("condition")["reach"]
+    reach = reach_of(reachable, cal).set_index("condition")["reach"]
     assert reach.to_dict() == {"a": "reachable", "b": "out of reach", "c": "reachable",
                                "d": "not searched"}
 
 
 def test_per_seed_has_one_row_per_run_and_condition(root: Path) -> None:
-    seeds = per_seed(collect_generalization(root))
+    seeds = per_seed(collect_generalization(collect(root, domain=None)))
     assert len(seeds) == 10
 
 
 def test_figure_is_drawn(root: Path) -> None:
-    png = figure_png(generalization_table(collect_generalization(root)))
+    frame = collect_generalization(collect(root, domain=None))
+    png = png_of(generalization_bars(generalization_table(frame)))
     assert png[:4] == b"\x89PNG"
 
 
 def test_results_and_markdown_lines(root: Path) -> None:
     """``results`` gathers the grid, the orderings and the targets; the section shows a row per
     condition × group, a finding per group and the targets with their verdicts."""
-    from wam.report.generalization import results
-    from wam.report.generalization_page import markdown_lines
+    from wam.report.generalization import markdown_lines, results
 
-    res = results(root)
+    res = results(collect(root, domain=None))
     assert {(r["condition"], r["domain"], r["obs"]) for r in res["grid"]} == {
         (c, d, o) for c in ("c1", "c2") for d, o in (("wide", "wl"), ("wide", "pos"),
                                                      ("paper", "wl"))}
@@ -150,7 +150,7 @@ def test_results_and_markdown_lines(root: Path) -> None:
 
 @pytest.mark.parametrize(("gap", "text"), [(-0.3, "0"), (0.4, "0"), (-2.4, "-2"), (86.6, "87")])
 def test_gaps_are_whole_points_without_a_signed_zero(gap: float, text: str) -> None:
-    from wam.report.generalization_page import _points
+    from wam.report.generalization import _points
 
     assert _points(gap) == text
 
@@ -158,8 +158,7 @@ def test_gaps_are_whole_points_without_a_signed_zero(gap: float, text: str) -> N
 def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
     """Each training domain gets its Table II over seeds; the paper domain's horizontal runs
     (their own conditions) are not in it."""
-    from wam.report.generalization import results, table2_by_seed
-    from wam.report.generalization_page import markdown_lines
+    from wam.report.generalization import markdown_lines, results, table2_by_seed
 
     for name, scenario, domain, seed, cond, wins in (
             ("ablation/a", "upright", "paper", 0, "standard", 4),
@@ -175,10 +174,10 @@ def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
         pd.DataFrame({"condition": cond, "batch": 0, "episode": range(4), "final_linking": 2.0,
                       "success": [1] * wins + [0] * (4 - wins)}).to_csv(
             run / "eval" / "success.csv", index=False)
-    paper = table2_by_seed(tmp_path, "paper")
+    paper = table2_by_seed(collect(tmp_path, domain=None), "paper")
     assert sorted(zip(paper["seed"], paper["condition"], paper["success"], strict=True)) == [
         (0, "standard", 100.0), (1, "standard", 50.0)]
-    res = results(tmp_path)
+    res = results(collect(tmp_path, domain=None))
     assert [(r["obs"], r["condition"], r["mean"], r["count"]) for r in res["table2_paper"]] == [
         ("wl", "standard", 75.0, 2)]
     assert [(r["mean"], r["count"]) for r in res["table2_wide"]] == [(75.0, 1)]
@@ -188,7 +187,7 @@ def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
 
 
 def test_noise_cost_sentence() -> None:
-    from wam.report.generalization_page import noise_cost_sentence
+    from wam.report.generalization import noise_cost_sentence
 
     rows = [{"obs": o, "sigma": s, "linking": 1.7, "success": v}
             for o, pairs in (("pos", ((0.0, 96.6), (0.3, 94.2))),
@@ -203,11 +202,10 @@ def test_searched_holds_come_from_the_calibration(root: Path) -> None:
     """``results`` maps the calibration's ``grid_reach`` onto the grid (absent: not searched);
     a condition where no searched hold passes stays in the grid table, marked out of reach, and
     is left out of the extrapolation means and targets, and the page says so."""
-    from wam.report.generalization import results
-    from wam.report.generalization_page import markdown_lines
+    from wam.report.generalization import markdown_lines, results
 
     calibration = {"grid_reach": {"c1": {"searched": None}, "c2": {"searched": 1.2}}}
-    res = results(root, calibration)
+    res = results(collect(root, domain=None), calibration)
     by = {(r["condition"], r["obs"], r["domain"]): r["searched_linking"] for r in res["grid"]}
     assert by[("c1", "wl", "wide")] is None and by[("c2", "pos", "wide")] == 1.2
     assert res["out_of_reach"] == ["c2"]
@@ -224,6 +222,6 @@ def test_searched_holds_come_from_the_calibration(root: Path) -> None:
     assert "`python tools/placement_edges.py reports/runs/wide`." in text
     # a hold found everywhere (or no calibration): nothing left out
     for cal in (None, {"grid_reach": {"c2": {"searched": 1.8}}}):
-        res = results(root, cal)
+        res = results(collect(root, domain=None), cal)
         assert res["out_of_reach"] == [] and "Out of reach:" not in "\n".join(
             markdown_lines(res))

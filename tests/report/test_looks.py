@@ -8,9 +8,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from wam.report import looks, stats, summary
+from wam.report import results as looks
+from wam.report import stats, summary
 from wam.report.collect import Collection
-from wam.report.paper import load_paper_reference
+from wam.report.stats import load_paper_reference
 
 
 def _controls(closed: list[int], opened: list[int], condition: str = "standard") -> pd.DataFrame:
@@ -35,12 +36,14 @@ def test_controls_gap_is_closed_minus_open_over_table2_conditions() -> None:
 
 
 def test_controls_by_seed_reads_each_run_of_the_group(tmp_path: Path) -> None:
-    for path, opened in (("g/seed=0", [0, 0]), ("g/seed=1", [1, 0]), ("h/seed=0", [1, 1])):
-        (tmp_path / path / "eval").mkdir(parents=True)
-        _controls([1, 1], opened).to_csv(tmp_path / path / "eval" / "controls.csv", index=False)
-    (tmp_path / "g/seed=2").mkdir(parents=True)  # not evaluated: no value, not a zero
+    controls = pd.concat([_controls([1, 1], opened).assign(path=path, seed=seed, group=group)
+                          for path, seed, group, opened in (("g/seed=0", 0, "g", [0, 0]),
+                                                            ("g/seed=1", 1, "g", [1, 0]),
+                                                            ("h/seed=0", 0, "h", [1, 1]))])
+    # g/seed=2 is not evaluated: no value, not a zero
     col = _collection(tmp_path, [("g/seed=0", 0, "g"), ("g/seed=1", 1, "g"),
                                  ("g/seed=2", 2, "g"), ("h/seed=0", 0, "h")])
+    col.controls = controls
     assert looks.controls_by_seed(col, "g") == {0: 100.0, 1: 50.0}
 
 
@@ -120,7 +123,7 @@ def test_looks_section_per_protocol_and_obs() -> None:
     res = {"protocols": {"paper": {"looks": {"wl": {"table2": None, "drift": None}}},
                          "recipe": {"looks": {"pos": {"table2": stats.distribution(
                              {0: 1.0, 1: 3.0}), "drift": None}}}}}
-    text = "\n".join(looks.lines(res))
+    text = "\n".join(summary.looks_lines(res))
     assert "| paper protocol | W+L | not evaluated | not evaluated |" in text
     assert "| recipe | P | 2.0 [1.0, 3.0], IQM 2.0 (2 seeds) | not evaluated |" in text
-    assert looks.lines({"protocols": {}}) == []
+    assert summary.looks_lines({"protocols": {}}) == []

@@ -10,8 +10,8 @@ import pytest
 
 from wam.report import stats
 from wam.report.page import scrub
-from wam.report.paper import load_paper_reference
 from wam.report.provenance import _calibration, _reproduction
+from wam.report.stats import load_paper_reference
 from wam.report.summary import claim_rows, dist_cell
 from wam.report.targets import Finding, load_findings, load_targets
 

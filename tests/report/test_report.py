@@ -19,7 +19,6 @@ from matplotlib.figure import Figure
 from wam.report import collect, missing_runs, parse_seeds, results_dict, write_report
 from wam.report.__main__ import main
 from wam.report.collect import TRANSPORT_COLUMNS
-from wam.report.evalfiles import load_holds, load_matrices, transport_frames
 from wam.report.figures import (
     fig4_heatmaps,
     fig6a_reward,
@@ -27,9 +26,9 @@ from wam.report.figures import (
     fig7_holds,
     fig8_noise,
 )
-from wam.report.paper import load_paper_reference
-from wam.report.tables import reward_curves, smooth, success_table, t_interval
-from wam.report.transport_stats import transport_label, transport_table
+from wam.report.page import load_holds, load_matrices
+from wam.report.stats import load_paper_reference, reward_curves, smooth, success_table, t_interval
+from wam.report.transport import transport_frames, transport_label, transport_table
 
 REPO = Path(__file__).resolve().parents[2]
 OBS = ("wl", "w", "pos")
@@ -730,7 +729,7 @@ def test_cli_module_end_to_end(runs_root: Path, tmp_path: Path) -> None:
 def test_episode_videos_are_copied_and_embedded(tmp_path: Path, paper) -> None:
     """GIFs in a run's eval/videos/ become video_<name>.gif beside README.md, embedded in the
     videos section; a report without them has no videos section and leaves no stale GIF."""
-    from wam.report.videos import episode_videos
+    from wam.report.page import episode_videos
 
     root = build_runs(tmp_path / "runs")
     videos = root / "ablation" / "upright-standard-wl-sigma0.0" / "seed=0" / "eval" / "videos"

@@ -9,6 +9,8 @@ import pandas as pd
 import yaml
 
 from wam.report import water
+from wam.report.collect import collect
+from wam.report.figures import horizontal_online
 
 
 def make_run(root: Path, name: str, scenario: str = "upright", trained: str | None = None,
@@ -47,11 +49,11 @@ def make_run(root: Path, name: str, scenario: str = "upright", trained: str | No
 def test_policies_in_both_waters_side_by_side(tmp_path: Path) -> None:
     make_run(tmp_path / "a" / "deep", "x1", success=0.9, buoyant=0.5)     # any depth
     make_run(tmp_path, "named-as-horizontal", trained="buoyant", success=0.8, buoyant=0.3)
-    table = water.policy_table(tmp_path)
+    table = water.policy_table(collect(tmp_path, domain=None))
     got = {(r.trained_water, r.water): r.success for r in table.itertuples()}
     assert got == {("anchor", "anchor"): 90.0, ("anchor", "buoyant"): 50.0,
                    ("buoyant", "buoyant"): 80.0, ("buoyant", "anchor"): 30.0}
-    lines = "\n".join(water.markdown_lines(water.results(tmp_path, None)))
+    lines = "\n".join(water.markdown_lines(water.results(collect(tmp_path, domain=None), None)))
     assert "90.0 %" in lines and "50.0 %" in lines and "| buoyant | standard |" in lines
 
 
@@ -59,15 +61,15 @@ def test_horizontal_training_and_cradle(tmp_path: Path) -> None:
     make_run(tmp_path, "h1", scenario="horizontal", success=0.26, buoyant=None)
     make_run(tmp_path, "h2", scenario="horizontal", trained="buoyant", success=0.0,
              buoyant=None, cradle=[("slim", 0, 0.12, 0.7), ("slim", 1, 0.08, 0.5)])
-    training = water.training_table(tmp_path)
+    training = water.training_table(collect(tmp_path, domain=None))
     assert sorted(zip(training["trained_water"], training["success"], strict=True)) == [
         ("anchor", 26.0), ("buoyant", 0.0)]
-    cradle = water.cradle_table(tmp_path)
+    cradle = water.cradle_table(collect(tmp_path, domain=None))
     assert len(cradle) == 1
     row = cradle.iloc[0]
     assert row["body"] == "slim" and row["held"] == 50.0 and row["n"] == 2
     assert abs(row["arm_share"] - 60.0) < 1e-9 and row["saturated"] == 100.0
-    res = water.results(tmp_path, None)
+    res = water.results(collect(tmp_path, domain=None), None)
     assert res["cradle"] and len(res["training"]) == 2
 
 
@@ -80,7 +82,7 @@ def test_calibration_tables(tmp_path: Path) -> None:
                    "horizontal_height": {"anchor": {"standard": {"+0.00": 1.61, "+0.12": 0.96}}},
                    "cradle_lift": {"slim": {"arm_share_before": 0.03, "0.15": {
                        "rise": 0.109, "held": True, "arm_share": 0.72, "torque_share": 1.0}}}}
-    res = water.results(tmp_path, calibration)
+    res = water.results(collect(tmp_path, domain=None), calibration)
     assert set(res["scripted"]) == {f"{s}/standard/{m}/{w}" for s, w in (
         ("upright", "anchor"), ("horizontal", "anchor"), ("horizontal", "buoyant"))
         for m in ("still", "waves")}
@@ -92,7 +94,7 @@ def test_calibration_tables(tmp_path: Path) -> None:
 
 def test_nothing_to_show(tmp_path: Path) -> None:
     make_run(tmp_path, "plain", buoyant=None)
-    assert water.results(tmp_path, None) == {}
+    assert water.results(collect(tmp_path, domain=None), None) == {}
     assert "No water-model results" in water.markdown_lines({})[0]
 
 
@@ -101,15 +103,16 @@ def test_horizontal_online_curves_and_holds(tmp_path: Path) -> None:
     pd.DataFrame({"episode": [0, 10, 20], "linking": [0.2, 0.4, 1.0], "success_rate": 0.0,
                   "n": 1}).to_csv(run / "online_eval.csv", index=False)
     make_run(tmp_path, "u1", buoyant=None)     # upright: not a horizontal curve
-    table = water.online_table(tmp_path)
+    table = water.online_table(collect(tmp_path, domain=None))
     assert table["run"].unique().tolist() == ["exp (anchor, fast, seed 3)"]
     assert table["linking"].round(6).tolist() == [0.2, 0.3, round(1.6 / 3, 6)]  # running mean
-    fig = water.online_figure(table)
+    fig = horizontal_online(table, water.SMOOTH)
     assert len(fig.axes[0].lines) == 2            # the run and the threshold
-    assert water.horizontal_holds(tmp_path) is None
+    assert water.horizontal_holds(collect(tmp_path, domain=None)) is None
     floating = make_run(tmp_path, "h2", scenario="horizontal", buoyant=None, trained="buoyant")
     (floating / "eval" / "holds.json").write_text(json.dumps({"horizontal": {"linking": 1.6}}))
-    holds = water.horizontal_holds(tmp_path)  # the shipped one's, whichever water it trained in
+    # the shipped one's, whichever water it trained in
+    holds = water.horizontal_holds(collect(tmp_path, domain=None))
     assert holds is not None and holds == ({"horizontal": {"linking": 1.6}}, floating / "eval")
     lines = "\n".join(water.markdown_lines({"cradle": [{}]}))
     assert "fig_horizontal" not in lines  # the horizontal figures are the horizontal page's
@@ -133,10 +136,10 @@ def test_drag_in_both_waters(tmp_path: Path) -> None:
     one = make_run(tmp_path, "one", buoyant=None)
     pd.DataFrame(_drag_rows("slim", [1, 1], "anchor")).to_csv(one / "eval" / "transport.csv",
                                                             index=False)
-    table = water.drag_table(tmp_path)
+    table = water.drag_table(collect(tmp_path, domain=None))
     assert {(r.body, r.water): r.held for r in table.itertuples()} == {
         ("standard", "anchor"): 25.0, ("standard", "buoyant"): 75.0}
-    res = water.results(tmp_path, None)
+    res = water.results(collect(tmp_path, domain=None), None)
     lines = "\n".join(water.markdown_lines(res))
     assert ("| exp upright wl seed 3 | standard | 25.0 % held (100.0 % Γ-success) of 4 | "
             "75.0 % held (100.0 % Γ-success) of 4 |") in lines

@@ -29,7 +29,7 @@ from wam.provenance import git_commit
 from . import evaluate_missing
 from .collect import Collection, collect
 from .results import parse_seeds
-from .tables import OBS_ORDER
+from .stats import OBS_ORDER
 from .write import write_report
 
 RUN_FIRST = "python -m wam.run -m obs=wl,w,pos seed=0-4"

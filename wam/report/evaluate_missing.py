@@ -2,13 +2,13 @@
 wam.report``, unless ``--no-evaluate``).
 
 What the paper's figures and tables read, over the runs of the compared training condition
-(``tables.select_runs``: upright, standard body, σ = 0 by default):
+(``stats.select_runs``: upright, standard body, σ = 0 by default):
 
 - Table II, floating and the summary's ordering: ``success`` and ``floating`` on every run
   (both write ``success.csv``, so they always run together);
 - Fig. 8 and the summary's noise rows: ``noise`` on every W+L run;
 - Fig. 4 and Fig. 7: ``pictures`` on one W+L run, the one the page shows
-  (``evalfiles.primary_eval_dir``: the lowest seed).
+  (``page.primary_eval_dir``: the lowest seed).
 
 An evaluation is there when its files are in the run's ``eval/`` and the last call of
 ``eval/meta.json`` (``wam.provenance.eval_calls``) that wrote them ran it with at least the
@@ -32,7 +32,7 @@ from wam.protocols import PROTOCOLS, runs_on
 from wam.provenance import eval_calls
 from wam.stages import Stage, run_stages
 
-from .tables import select_runs
+from .stats import select_runs
 
 
 @dataclass(frozen=True)

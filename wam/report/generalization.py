@@ -1,64 +1,59 @@
-"""The generalisation results of many runs: collect, aggregate over seeds, order, draw.
+"""The generalisation page: the grid with its controls, the ordering of the representations,
+the `wide` policies' Table II, noise and targets (``results.json["generalization"]``).
 
-Every run below a root that has ``eval/generalization.csv`` (``python -m wam.evaluate ...
-protocols=[generalization]``) contributes, grouped by its config without the seed (``group``,
-read from its ``config.yaml``, never from its folder name) and shown by the representation
-(``obs``) and the training domain (``domain``); two configs of one obs and domain are two rows,
-``<obs> (<group>)``, never pooled. Per condition and group: the mean ± s.d. over seeds of the
-closed-loop success and of the two controls (open loop, shuffled; only runs that have them),
-and the gap closed − open. A condition where no searched hold passes (``reach_of``: out of
-reach) stays in the grid table and is left out of every mean over conditions (``seed_means``:
-interpolation, extrapolation, the whole grid), which are distributions over seeds
-(``stats.distribution``) per training (the protocol, else the domain) and representation; the
-ordering of the representations is their paired difference seed by seed.
+Every complete run with ``eval/generalization.csv`` (``protocols=[generalization]``) counts,
+grouped by its config without the seed and shown by representation (``obs``) and training
+domain; two configs of one obs and domain are two rows, ``<obs> (<group>)``, never pooled. Per
+condition and group: mean ± s.d. over seeds of the closed-loop success and of the controls
+(open loop, shuffled; runs that have them) and the gap closed − open. A condition where no
+searched hold passes (``reach_of``: out of reach) stays in the grid and is left out of every
+mean over conditions (``seed_means``), which are distributions over seeds per training (the
+protocol, else the domain) and representation, ordered by paired differences seed by seed.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 
-from .collect import config_groups
-from .protocols import protocol_of
-from .stats import distribution, ordering_verdict, paired_difference
-from .tables import OBS_LABELS, SUCCESS_THRESHOLD
-from .targets import load_targets
+from .collect import Collection
+from .figures import generalization_bars
+from .page import Context, Page, dist_cell, png, table
+from .stats import (
+    OBS_LABELS,
+    SUCCESS_THRESHOLD,
+    distribution,
+    ordering_verdict,
+    paired_difference,
+    records,
+)
+from .targets import load_targets, target
 
-FRAME_COLUMNS = ["experiment", "group", "obs", "base_obs", "domain", "protocol", "trained", "seed",
-                 "condition", "kind", "feed", "episode", "final_linking", "success"]
-"""``obs``: the observation mode, ``<obs> (<group>)`` where two groups share it and the domain
-(``by_config``); ``base_obs``: the mode alone; ``protocol``: ``paper``, ``recipe`` or None
-(``protocols.protocol_of``); ``trained``: the protocol of a run of the paper's domain, else the
-training domain."""
+FRAME_COLUMNS = ["experiment", "group", "obs", "base_obs", "domain", "protocol", "trained",
+                 "seed", "condition", "kind", "feed", "episode", "final_linking", "success"]
+"""``obs``: the mode, ``<obs> (<group>)`` where two groups share it and the domain;
+``base_obs``: the mode alone; ``trained``: the protocol of a paper-domain run, else the domain."""
+TABLE2_CONDITIONS = ("standard", "slim", "stout", "floating")
+TABLE2_DOMAINS = ("paper", "wide")
+"""Domains whose every seed's Table II conditions are tabulated (``wide`` last: its targets)."""
+REACH = ("reachable", "out of reach", "not searched")
+"""A hold passes there (scripted or searched); none of the searched holds passes (shown, left
+out of the means); the scripted pose fails and no search was made (kept in the means)."""
+PAIR_LABELS = {"wl-w": "W+L − W", "w-pos": "W − P", "wl-pos": "W+L − P"}
 
 
-def collect_generalization(root: Path) -> pd.DataFrame:
-    """Rows ``FRAME_COLUMNS`` of every run at any depth below ``root`` with a generalisation
-    evaluation (runs in ``.sweeps`` folders are Hydra's bookkeeping and are skipped)."""
-    frames = []
-    for csv in sorted(Path(root).rglob("eval/generalization.csv")):
-        run = csv.parent.parent
-        if ".sweeps" in run.parts or not (run / "summary.json").exists():
-            continue
-        cfg = yaml.safe_load((run / "config.yaml").read_text())
-        frame = pd.read_csv(csv)
-        frame["experiment"] = cfg.get("experiment", "")
-        frame["group"] = config_groups(cfg)[0]
-        frame["obs"] = frame["base_obs"] = cfg["obs"]["name"]
-        frame["domain"] = (cfg.get("domain") or {}).get("name", "paper")
-        frame["protocol"] = protocol_of(cfg)
-        domain = frame["domain"].iloc[0]  # a protocol's runs train on the paper's domain
-        frame["trained"] = (frame["protocol"].iloc[0] if domain == "paper" else None) or domain
-        frame["seed"] = int(cfg["seed"])
-        frames.append(frame)
-    if not frames:
+def collect_generalization(collection: Collection) -> pd.DataFrame:
+    """``FRAME_COLUMNS`` rows of every complete run with a generalisation evaluation."""
+    frame = collection.generalization
+    if frame.empty:
         return pd.DataFrame(columns=FRAME_COLUMNS)
-    return by_config(pd.concat(frames, ignore_index=True)[FRAME_COLUMNS], ["domain", "obs"])
+    frame = frame.assign(base_obs=frame["obs"], trained=[
+        (p if d == "paper" and isinstance(p, str) else None) or d
+        for p, d in zip(frame["protocol"], frame["domain"], strict=True)])
+    return by_config(frame[FRAME_COLUMNS].reset_index(drop=True), ["domain", "obs"])
 
 
 def by_config(frame: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
@@ -73,16 +68,16 @@ def by_config(frame: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
 
 
 def per_seed(frame: pd.DataFrame) -> pd.DataFrame:
-    """Success (%) per run × condition × feed, with the closed-loop success on the control
-    episodes' seeds (``closed_on_controls``) for the gaps."""
+    """Success (%) per run × condition: closed loop, each control, and the gap to the closed
+    loop on the control's episodes (``gap_open``, ``gap_shuffled``)."""
     keys = ["domain", "obs", "group", "seed", "condition", "kind"]
     keys += [k for k in ("base_obs", "trained") if k in frame]
     rows = []
     for key, g in frame.groupby(keys, sort=False):
-        row: dict[str, Any] = dict(zip(keys, key, strict=True))
         closed = g[g["feed"] == "closed"]
-        row["closed"] = 100.0 * closed["success"].mean()
-        row["linking"] = closed["final_linking"].mean()
+        row: dict[str, Any] = {**dict(zip(keys, key, strict=True)),
+                               "closed": 100.0 * closed["success"].mean(),
+                               "linking": closed["final_linking"].mean()}
         for feed in ("open", "shuffled"):
             ctrl = g[g["feed"] == feed]
             if len(ctrl):
@@ -94,15 +89,14 @@ def per_seed(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def generalization_table(frame: pd.DataFrame) -> pd.DataFrame:
-    """Per condition × domain × obs: mean and s.d. over seeds of closed-loop success, final Γ,
-    both controls and the gap closed − open; ``n`` seeds (and ``n_controls``)."""
+    """Per condition × domain × obs: mean and s.d. over seeds of the closed loop, final Γ, the
+    controls and the gaps; ``n`` seeds (and ``n_controls``)."""
     seeds = per_seed(frame)
-    rows = []
     keys = ["condition", "kind", "domain", "obs", "group"]
     keys += [k for k in ("trained", "base_obs") if k in seeds]
+    rows = []
     for key, g in seeds.groupby(keys, sort=False):
-        row: dict[str, Any] = dict(zip(keys, key, strict=True))
-        row["n"] = len(g)
+        row: dict[str, Any] = {**dict(zip(keys, key, strict=True)), "n": len(g)}
         for col in ("closed", "linking", "open", "shuffled", "gap_open", "gap_shuffled"):
             if col in g and g[col].notna().any():
                 values = g[col].dropna()
@@ -111,24 +105,21 @@ def generalization_table(frame: pd.DataFrame) -> pd.DataFrame:
                 if col == "open":
                     row["n_controls"] = len(values)
         rows.append(row)
-    table = pd.DataFrame(rows)
-    if table.empty:
-        return table
-    conditions = list(dict.fromkeys(frame["condition"]))
-    obs_rank = {o: i for i, o in enumerate(OBS_LABELS)}
-    table["_c"] = table["condition"].map(conditions.index)
-    table["_d"] = (table["domain"] != "paper").astype(int)
-    table["_o"] = table["obs"].map(lambda o: obs_rank.get(o, len(obs_rank)))
-    table = table.sort_values(["_c", "_d", "domain", "_o"], kind="stable")
-    return table.drop(columns=["_c", "_d", "_o"]).reset_index(drop=True)
+    out = pd.DataFrame(rows)
+    if out.empty:
+        return out
+    conditions, rank = list(dict.fromkeys(frame["condition"])), list(OBS_LABELS)
+    out = out.assign(_c=out["condition"].map(conditions.index),
+                     _d=(out["domain"] != "paper").astype(int),
+                     _o=out["obs"].map(lambda o: rank.index(o) if o in rank else len(rank)))
+    out = out.sort_values(["_c", "_d", "domain", "_o"], kind="stable")
+    return out.drop(columns=["_c", "_d", "_o"]).reset_index(drop=True)
 
 
 def ordering(means: pd.DataFrame, trained: str, kind: str = "grid") -> dict[str, Any]:
-    """The representations trained by ``trained`` (a protocol or a domain) on one ``kind`` of
-    ``seed_means``: each one's distribution over seeds, the paired difference of every pair
-    (seed ``s`` with seed ``s``; ``stats.paired_difference``) and the ordering verdict (W+L >
-    W > P reproduced only when every interval lies above zero). A mode with two configs of
-    that training is left out (two configs are never paired)."""
+    """The representations trained by ``trained`` on one ``kind`` of ``seed_means``: each
+    one's distribution over seeds, every pair's paired difference and the ordering verdict; a
+    mode with two configs of that training is left out (two configs are never paired)."""
     mine = means[(means["trained"] == trained) & (means["kind"] == kind)]
     single = mine.groupby("base_obs")["group"].nunique() == 1
     by = {o: {int(s): float(v) for s, v in zip(g["seed"], g["success"], strict=True)}
@@ -136,170 +127,86 @@ def ordering(means: pd.DataFrame, trained: str, kind: str = "grid") -> dict[str,
     obs = [o for o in OBS_LABELS if o in by]
     pairs = {f"{a}-{b}": paired_difference(by[a], by[b])
              for i, a in enumerate(obs) for b in obs[i + 1:]}
-    verdict = ordering_verdict(list(pairs.values())) if len(obs) == len(OBS_LABELS) else \
-        "no data"
+    verdict = ordering_verdict(list(pairs.values())) if len(obs) == len(OBS_LABELS) else "no data"
     return {"trained": trained, "kind": kind, "mean": {o: distribution(by[o]) for o in obs},
             "pairs": pairs, "verdict": verdict}
 
 
-def figure_png(table: pd.DataFrame) -> bytes:
-    """PNG bar chart: closed-loop success per condition (mean ± s.d. over seeds) for each
-    representation × training domain, the open-loop control as hollow markers."""
-    import io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    conditions = list(dict.fromkeys(table["condition"]))
-    groups = list(dict.fromkeys(zip(table["domain"], table["obs"], strict=True)))
-    width = 0.8 / max(len(groups), 1)
-    fig, ax = plt.subplots(figsize=(max(8.0, 0.6 * len(conditions) * max(1, len(groups) / 3)),
-                                    4.0))
-    x = np.arange(len(conditions))
-    for j, (domain, obs) in enumerate(groups):
-        g = table[(table["domain"] == domain) & (table["obs"] == obs)].set_index("condition")
-        g = g.reindex(conditions)
-        pos = x - 0.4 + width * (j + 0.5)
-        ax.bar(pos, g["closed_mean"], width, yerr=g["closed_sd"].fillna(0), capsize=2,
-               label=f"{OBS_LABELS.get(obs, obs)}, {domain}")
-        if "open_mean" in g:
-            ax.plot(pos, g["open_mean"], "o", mfc="none", mec="k", ms=4)
-    ax.set_xticks(x, conditions, rotation=45, ha="right")
-    ax.set_ylabel("success (%)")
-    ax.set_ylim(0, 105)
-    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    ax.set_title("Generalisation grid: closed loop (bars, ± s.d. over seeds), open loop (o)")
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, dpi=110, format="png")
-    plt.close(fig)
-    return buf.getvalue()
-
-TABLE2_CONDITIONS = ("standard", "slim", "stout", "floating")
-TABLE2_DOMAINS = ("paper", "wide")
-"""Training domains whose every seed's Table II conditions are tabulated (``wide`` last: the
-targets are its)."""
-
-
-def reachable_table(root: Path) -> pd.DataFrame:
-    """The scripted hold's Γ per condition (``eval/reachable.csv``; the same for every run)."""
-    for csv in sorted(Path(root).rglob("eval/reachable.csv")):
-        return pd.read_csv(csv)
-    return pd.DataFrame(columns=["condition", "kind", "scripted_linking"])
-
-
-REACH = ("reachable", "out of reach", "not searched")
-"""A condition's reach: a hold passes there (the scripted pose's or a searched one's), none of
-the searched holds passes (``out of reach``: shown, left out of the means), or the scripted
-pose does not pass and no search was made (``not searched``: kept in the means)."""
-
-
-def reach_of(root: Path, calibration: Mapping[str, Any] | None) -> pd.DataFrame:
-    """Per condition of ``reachable.csv``: ``scripted_linking``, ``searched_linking`` (the
-    calibration's ``grid_reach``; NaN: not searched) and ``reach`` (``REACH``)."""
-    table = reachable_table(root)[["condition", "scripted_linking"]]
+def reach_of(reachable: pd.DataFrame, calibration: Mapping[str, Any] | None) -> pd.DataFrame:
+    """Per condition of ``reachable.csv`` (the scripted hold's Γ) and of the calibration's
+    ``grid_reach``: ``scripted_linking``, ``searched_linking`` (NaN: not searched), ``reach``."""
     found = {c: r.get("searched") for c, r in ((calibration or {}).get("grid_reach") or {}).items()}
-    extra = [c for c in found if c not in set(table["condition"])]
-    table = pd.concat([table, pd.DataFrame({"condition": extra, "scripted_linking": np.nan})],
-                      ignore_index=True) if extra else table.copy()
-    table["searched_linking"] = [np.nan if found.get(c) is None else float(found[c])
-                                 for c in table["condition"]]
-    best = table[["scripted_linking", "searched_linking"]].max(axis=1)
-    table["reach"] = np.where(best > SUCCESS_THRESHOLD, REACH[0], np.where(
-        table["searched_linking"].notna(), REACH[1], REACH[2]))
-    return table
+    out = reachable[["condition", "scripted_linking"]]
+    extra = [c for c in found if c not in set(out["condition"])]
+    out = pd.concat([out, pd.DataFrame({"condition": extra, "scripted_linking": np.nan})],
+                    ignore_index=True) if extra else out.copy()
+    out["searched_linking"] = [np.nan if found.get(c) is None else float(found[c])
+                               for c in out["condition"]]
+    best = out[["scripted_linking", "searched_linking"]].max(axis=1)
+    out["reach"] = np.where(best > SUCCESS_THRESHOLD, REACH[0], np.where(
+        out["searched_linking"].notna(), REACH[1], REACH[2]))
+    return out
 
 
 def seed_means(frame: pd.DataFrame, out_of_reach: set[str]) -> pd.DataFrame:
     """Closed-loop success (%) per run, mean over the reachable conditions of each ``kind``
-    (``interpolation``, ``extrapolation``) and over all of them (``grid``); a condition in
-    ``out_of_reach`` counts in none.
-
-    Returns:
-        Rows ``trained, group, obs, base_obs, seed, kind, success, conditions`` (``conditions``:
-        how many the mean is over).
-    """
+    and of all (``grid``): rows trained, group, obs, base_obs, seed, kind, success, conditions."""
+    keys = ["trained", "group", "obs", "base_obs", "seed"]
     if frame.empty:
-        return pd.DataFrame(columns=["trained", "group", "obs", "base_obs", "seed", "kind",
-                                     "success", "conditions"])
+        return pd.DataFrame(columns=[*keys, "kind", "success", "conditions"])
     seeds = per_seed(frame)
     seeds = seeds[~seeds["condition"].isin(out_of_reach)]
-    keys = ["trained", "group", "obs", "base_obs", "seed"]
-    parts = [seeds.assign(kind="grid"), seeds]
-    out = pd.concat(parts).groupby([*keys, "kind"], sort=False)["closed"].agg(["mean", "count"])
+    out = pd.concat([seeds.assign(kind="grid"), seeds]).groupby(
+        [*keys, "kind"], sort=False)["closed"].agg(["mean", "count"])
     return out.rename(columns={"mean": "success", "count": "conditions"}).reset_index()
 
 
-def table2_by_seed(root: Path, domain: str) -> pd.DataFrame:
-    """Table II conditions of the runs trained on ``domain``: success (%) per obs × seed ×
-    condition (each over its 5 × 100 episodes), from ``eval/success.csv``."""
-    from .collect import collect
-
-    success = collect(root, domain=domain).success
-    if not success.empty:  # the upright Table II (horizontal runs share the paper domain)
-        success = success[(success["scenario"] == "upright")
-                          & success["condition"].isin(TABLE2_CONDITIONS)]
+def table2_by_seed(collection: Collection, domain: str) -> pd.DataFrame:
+    """Success (%) per obs × seed × upright Table II condition of the runs of ``domain``."""
+    success = collection.domain(domain).success
+    success = success[(success["scenario"] == "upright")
+                      & success["condition"].isin(TABLE2_CONDITIONS)]
     success = by_config(success, ["obs"])
     if success.empty:
         return pd.DataFrame(columns=["obs", "seed", "condition", "success"])
-    per = success.groupby(["obs", "seed", "condition"])["success"].mean().mul(100.0)
-    return per.reset_index()
+    return success.groupby(["obs", "seed", "condition"])["success"].mean().mul(100.0).reset_index()
 
 
-def noise_by_seed(root: Path, domain: str) -> pd.DataFrame:
-    """Final Γ_U and success (%) per obs × seed × σ of the noise protocol (``eval/noise.csv``)."""
-    from .collect import collect
-
-    noise = by_config(collect(root, domain=domain).noise, ["obs"])
+def noise_by_seed(collection: Collection, domain: str) -> pd.DataFrame:
+    """Final Γ_U and success (%) per obs × seed × σ of the noise protocol."""
+    noise = by_config(collection.domain(domain).noise, ["obs"])
     if noise.empty:
         return pd.DataFrame(columns=["obs", "seed", "sigma", "linking", "success"])
-    final = noise[noise["step"] == noise["step"].max()]
-    g = final.groupby(["obs", "seed", "sigma"])["linking"]
-    out = pd.DataFrame({"linking": g.mean(),
-                        "success": g.apply(lambda x: 100.0 * (x > SUCCESS_THRESHOLD).mean())})
-    return out.reset_index()
+    g = noise[noise["step"] == noise["step"].max()].groupby(["obs", "seed", "sigma"])["linking"]
+    return pd.DataFrame({"linking": g.mean(), "success": g.apply(
+        lambda x: 100.0 * (x > SUCCESS_THRESHOLD).mean())}).reset_index()
 
 
-def _records(frame: pd.DataFrame) -> list[dict[str, Any]]:
-    return [{k: (None if isinstance(v, float) and np.isnan(v) else
-                 (float(v) if isinstance(v, np.floating | float) else
-                  int(v) if isinstance(v, np.integer) else v))
-             for k, v in row.items()} for row in frame.to_dict("records")]
-
-
-def results(root: Path, calibration: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """Everything the report shows of the generalisation experiments, JSON-ready (empty dict
-    when no run below ``root`` has a generalisation evaluation).
-
-    Args:
-        root: the runs root.
-        calibration: ``calibration.json``; its ``grid_reach`` (``wam.reach``) gives each
-            condition's searched hold (``searched_linking``; absent: not searched).
-    """
-    frame = collect_generalization(root)
+def results(collection: Collection, calibration: Mapping[str, Any] | None = None
+            ) -> dict[str, Any]:
+    """``results.json["generalization"]`` (``{}`` without a generalisation evaluation);
+    ``calibration``'s ``grid_reach`` gives each condition's searched hold."""
+    frame = collect_generalization(collection)
     if frame.empty:
         return {}
-    table = generalization_table(frame)
-    reach = reach_of(root, calibration).set_index("condition")
+    grid = generalization_table(frame)
+    reach = reach_of(collection.reachable, calibration).set_index("condition")
     for col in ("scripted_linking", "searched_linking", "reach"):
-        table[col] = table["condition"].map(reach[col])
-    shared = table.groupby(["trained", "base_obs"])["group"].transform("nunique") > 1
-    table["label"] = table["base_obs"].map(lambda o: OBS_LABELS.get(o, o)).where(
-        ~shared, table["obs"])
+        grid[col] = grid["condition"].map(reach[col])
+    shared = grid.groupby(["trained", "base_obs"])["group"].transform("nunique") > 1
+    grid["label"] = grid["base_obs"].map(lambda o: OBS_LABELS.get(o, o)).where(~shared,
+                                                                               grid["obs"])
     gone = set(reach.index[reach["reach"] == REACH[1]])
-    means = seed_means(frame, gone)
     rank = {o: i for i, o in enumerate(OBS_LABELS)}
-    means = means.sort_values(["trained", "base_obs"], key=lambda c: c.map(
+    means = seed_means(frame, gone).sort_values(["trained", "base_obs"], key=lambda c: c.map(
         lambda v: rank.get(v, ["paper", "recipe"].index(v) if v in ("paper", "recipe") else 9)),
         kind="stable")
-    out: dict[str, Any] = {"grid": _records(table), "out_of_reach": sorted(gone),
-                           "means": [], "ordering": {}, "targets": {}}
-    for (trained, obs, group, kind), g in means.groupby(
-            ["trained", "obs", "group", "kind"], sort=False):
+    out: dict[str, Any] = {"grid": records(grid), "out_of_reach": sorted(gone), "means": [],
+                           "ordering": {}, "targets": {}}
+    for (trained, obs, group, kind), g in means.groupby(["trained", "obs", "group", "kind"],
+                                                        sort=False):
         out["means"].append({"trained": trained, "obs": obs, "group": group, "kind": kind,
-                             "label": table.loc[table["group"] == group, "label"].iloc[0],
+                             "label": grid.loc[grid["group"] == group, "label"].iloc[0],
                              "conditions": int(g["conditions"].max()),
                              **(distribution(dict(zip(g["seed"], g["success"], strict=True)))
                                 or {})})
@@ -308,51 +215,180 @@ def results(root: Path, calibration: Mapping[str, Any] | None = None) -> dict[st
             key = trained if kind == "grid" else f"{trained}/{kind}"
             out["ordering"][key] = ordering(means, trained, kind)
     for domain in TABLE2_DOMAINS:
-        t2 = table2_by_seed(root, domain)
-        out[f"table2_{domain}"] = _records(t2.groupby(["obs", "condition"])["success"].agg(
+        t2 = table2_by_seed(collection, domain)
+        out[f"table2_{domain}"] = records(t2.groupby(["obs", "condition"])["success"].agg(
             ["mean", "std", "count"]).reset_index())
-    nz = noise_by_seed(root, "wide")
-    out["noise_wide"] = _records(
-        nz.groupby(["obs", "sigma"])[["linking", "success"]].mean().reset_index())
-    out["targets"] = _targets(table[~table["condition"].isin(gone)], t2)  # t2: wide's (last)
+    out["noise_wide"] = records(noise_by_seed(collection, "wide").groupby(["obs", "sigma"])[
+        ["linking", "success"]].mean().reset_index())
+    out["targets"] = _targets(grid[~grid["condition"].isin(gone)], t2)  # t2: wide's (last)
     return out
 
 
-def _targets(table: pd.DataFrame, t2: pd.DataFrame) -> dict[str, Any]:
-    """The targets of ``wide`` W+L (``targets.yaml`` ``generalization``), each with its value,
-    threshold and verdict (``table``: the reachable conditions' rows)."""
+def _targets(grid: pd.DataFrame, t2: pd.DataFrame) -> dict[str, Any]:
+    """The targets of ``wide`` W+L (``targets.yaml`` ``generalization``) on the reachable rows."""
     goals = load_targets()["generalization"]
-    TARGET_TABLE2, TARGET_DRIFT_GAP = goals["table2"], goals["drift_gap"]  # noqa: N806
-    TARGET_EXTRAPOLATION_MEAN = goals["extrapolation_mean"]  # noqa: N806
-    TARGET_EXTRAPOLATION_MIN = goals["extrapolation_min"]  # noqa: N806
-    wl = table[(table["domain"] == "wide") & (table["obs"] == "wl")]
+    wl = grid[(grid["domain"] == "wide") & (grid["obs"] == "wl")]
     t2wl = t2[t2["obs"] == "wl"].groupby("condition")["success"].agg(["mean", "count"])
-    out: dict[str, Any] = {}
-    for cond in TABLE2_CONDITIONS:
-        if cond in t2wl.index:
-            v = float(t2wl.loc[cond, "mean"])
-            out[f"table2_{cond}"] = {"value": v, "target": f">= {TARGET_TABLE2:g} %",
-                                     "n_seeds": int(t2wl.loc[cond, "count"]),
-                                     "met": v >= TARGET_TABLE2}
+    out: dict[str, Any] = {f"table2_{c}": target(float(t2wl.loc[c, "mean"]), goals["table2"], "%",
+                                                 n_seeds=int(t2wl.loc[c, "count"]))
+                           for c in TABLE2_CONDITIONS if c in t2wl.index}
     ext = wl[wl["kind"] == "extrapolation"]
     if len(ext):
-        mean, low = float(ext["closed_mean"].mean()), float(ext["closed_mean"].min())
-        worst = str(ext.loc[ext["closed_mean"].idxmin(), "condition"])
-        n = int(ext["n"].min())
-        out["extrapolation_mean"] = {"value": mean, "n_seeds": n,
-                                     "target": f">= {TARGET_EXTRAPOLATION_MEAN:g} %",
-                                     "met": mean >= TARGET_EXTRAPOLATION_MEAN}
-        out["extrapolation_min"] = {"value": low, "condition": worst, "n_seeds": n,
-                                    "target": f">= {TARGET_EXTRAPOLATION_MIN:g} %",
-                                    "met": low >= TARGET_EXTRAPOLATION_MIN}
+        n, worst = int(ext["n"].min()), str(ext.loc[ext["closed_mean"].idxmin(), "condition"])
+        out["extrapolation_mean"] = target(float(ext["closed_mean"].mean()),
+                                           goals["extrapolation_mean"], "%", n_seeds=n)
+        out["extrapolation_min"] = target(float(ext["closed_mean"].min()),
+                                          goals["extrapolation_min"], "%", condition=worst,
+                                          n_seeds=n)
     drift = wl[wl["condition"].str.contains("drift")]
-    if "gap_open_mean" in drift:
-        drift = drift[drift["gap_open_mean"].notna()]
-    else:
-        drift = drift.iloc[0:0]
+    drift = drift[drift["gap_open_mean"].notna()] if "gap_open_mean" in drift else drift.iloc[:0]
     for _, row in drift.iterrows():
-        out[f"drift_gap_{row['condition']}"] = {
-            "value": float(row["gap_open_mean"]), "target": f">= {TARGET_DRIFT_GAP:g} points",
-            "n_seeds": int(row.get("n_controls", 0) or 0),
-            "met": float(row["gap_open_mean"]) >= TARGET_DRIFT_GAP}
+        out[f"drift_gap_{row['condition']}"] = target(
+            float(row["gap_open_mean"]), goals["drift_gap"], "points",
+            n_seeds=int(row.get("n_controls", 0) or 0))
     return out
+
+
+def _pm(mean: Any, sd: Any) -> str:
+    """``mean ± sd`` in whole points; the mean alone for a single seed."""
+    return "–" if mean is None else f"{mean:.0f} ± {sd:.0f}" if sd is not None else f"{mean:.0f}"
+
+
+def _points(x: float) -> str:
+    """A gap in whole points, without a sign on zero (``-0.3`` is ``0``)."""
+    return f"{round(float(x)) + 0:d}"
+
+
+def noise_cost_sentence(rows: list[dict[str, Any]]) -> str:
+    """What the largest σ costs each representation in success (``noise_wide`` rows)."""
+    frame = pd.DataFrame(rows)
+    top, parts, order = float(frame["sigma"].max()), [], list(OBS_LABELS)
+    for obs, g in sorted(frame.groupby("obs", sort=False),
+                         key=lambda og: order.index(og[0]) if og[0] in order else 99):
+        by = g.set_index("sigma")["success"]
+        if 0.0 in by.index and top in by.index:
+            parts.append(f"{OBS_LABELS.get(str(obs), str(obs))} "
+                         f"{by[0.0] - by[top]:.1f} points ({by[0.0]:.1f} → {by[top]:.1f} %)")
+    return (f"σ = {top:g} m costs the `wide` policies, in success (mean over seeds): "
+            + ", ".join(parts) + ".")
+
+
+def findings(grid: list[dict[str, Any]]) -> list[str]:
+    """Per training × representation: the mean closed-loop success on the reachable
+    extrapolation conditions and what the controls take away."""
+    frame = pd.DataFrame(grid)
+    frame = frame.assign(trained=frame.get("trained", frame["domain"]))
+    frame = frame.assign(label=frame.get("label", frame["obs"].map(lambda o: OBS_LABELS.get(o, o))))
+    lines = []
+    for (trained, obs), g in frame.groupby(["trained", "label"], sort=False):
+        ext = g[(g["kind"] == "extrapolation") & (g.get("reach") != "out of reach")]
+        if ext.empty:
+            continue
+        text = (f"- {obs} trained by `{trained}`: {ext['closed_mean'].mean():.0f} % on the "
+                "reachable extrapolation conditions (worst "
+                f"{ext.loc[ext['closed_mean'].idxmin(), 'condition']}: "
+                f"{ext['closed_mean'].min():.0f} %)")
+        if "gap_open_mean" in g and g["gap_open_mean"].notna().any():
+            text += f"; the open-loop control costs it {_points(g['gap_open_mean'].mean())} points"
+            if "gap_shuffled_mean" in g and g["gap_shuffled_mean"].notna().any():
+                text += f", the shuffled one {_points(g['gap_shuffled_mean'].mean())}"
+            text += " (mean over the grid, same episodes)"
+        lines.append(text + ".")
+    return lines
+
+
+def _means_lines(res: dict[str, Any]) -> list[str]:
+    rows: dict[tuple[str, str], dict[str, str]] = {}
+    for m in res.get("means") or []:
+        rows.setdefault((m["trained"], m["label"]), {})[m["kind"]] = \
+            dist_cell(m, 1) + f", {m['conditions']} conditions"
+    gone = res.get("out_of_reach") or []
+    best = {r["condition"]: r.get("searched_linking") for r in res["grid"]}
+    note = ("Out of reach: " + ", ".join(f"{c} (best searched hold Γ {best[c]:.2f} ≤ "
+                                         f"{SUCCESS_THRESHOLD:g})" for c in gone)
+            + ": no searched hold passes there, so the scene puts a full hold out of Baxter's "
+            "reach (as far as the search finds). It stays in the grid table, marked, and is "
+            "left out of every mean below, which are over the reachable conditions."
+            ) if gone else "Every condition is reachable (or not searched): the means are " \
+        "over all of them."
+    return ["", "Closed-loop success (%) over the grid's conditions, per seed, then mean [95 % "
+            "bootstrap interval], IQM over seeds:", "", note, "",
+            *table(["trained by", "obs", "interpolation", "extrapolation", "whole grid"],
+                   [[f"`{t}`", o, *(v.get(k, "—") for k in ("interpolation", "extrapolation",
+                                                            "grid"))]
+                    for (t, o), v in rows.items()])[:-1]]
+
+
+def markdown_lines(res: dict[str, Any]) -> list[str]:
+    """The page's text (no data: how to make it)."""
+    if not res:
+        return ["- No run has a generalisation evaluation (`protocols=[generalization]`).", ""]
+    def fix(x: Any) -> str:
+        return "–" if x is None else f"{x:.2f}"
+    lines = ["Success (%) per grid condition, mean ± s.d. over seeds (n = seeds; controls on the "
+             "first seeds' 50 episodes): closed loop, open loop (first observation fed at "
+             "every step), shuffled (another episode's observations), gap = closed − open "
+             "(points, same episodes). Γ_scripted: the scripted reference hold on a still body "
+             "at the condition (a fixed pose: below 1.5 means that pose does not hold there). "
+             "Γ_search: where it does not, the best hold a search over mirrored arm poses "
+             "finds on the still body there (kinematic, at most 5 mm inside the body; "
+             "`wam.reach`, in the calibration): above 1.5 a hold exists, below it none was "
+             "found.", "",
+             *table(["condition", "kind", "trained on", "obs", "n", "closed", "open", "shuffled",
+                     "gap", "Γ_scripted", "Γ_search"],
+                    [[r["condition"], r["kind"], r.get("trained", r["domain"]),
+                      r.get("label", OBS_LABELS.get(r["obs"], r["obs"])), r["n"],
+                      *(_pm(r.get(f"{c}_mean"), r.get(f"{c}_sd"))
+                        for c in ("closed", "open", "shuffled", "gap_open")),
+                      fix(r.get("scripted_linking")),
+                      fix(r.get("searched_linking")) + (" (out of reach)" if r.get("reach")
+                                                        == "out of reach" else "")]
+                     for r in res["grid"]])[:-1], *_means_lines(res), "", *findings(res["grid"]),
+             "", "Ordering of the representations (closed-loop success, mean over the reachable "
+             "conditions, paired difference seed by seed, 95 % bootstrap interval; reproduced "
+             "only when every interval lies above zero):", ""]
+    for o in res["ordering"].values():
+        pairs = "; ".join(f"{PAIR_LABELS.get(a, a)} {dist_cell(p, 1)}"
+                          for a, p in o["pairs"].items() if p)
+        lines.append(f"- `{o['trained']}`, {o['kind']}: {pairs or 'no pair'}: {o['verdict']}")
+    for domain in TABLE2_DOMAINS:
+        if res.get(f"table2_{domain}"):
+            lines += ["", f"Table II conditions for the `{domain}` policies (success %, mean ± "
+                      "s.d. over seeds, each seed 5 × 100 episodes):", "",
+                      *table(["obs", "condition", "mean", "s.d.", "seeds"],
+                             [[OBS_LABELS.get(r["obs"], r["obs"]), r["condition"],
+                               f"{r['mean']:.1f}", "–" if r["std"] is None else f"{r['std']:.1f}",
+                               r["count"]] for r in res[f"table2_{domain}"]])[:-1]]
+    if res.get("noise_wide"):
+        lines += ["", "Perception noise (Fig. 8 protocol) for the `wide` policies: final Γ_U and "
+                  "success (%) per σ, mean over seeds:", "",
+                  *table(["obs", "σ (m)", "final Γ_U", "success"],
+                         [[OBS_LABELS.get(r["obs"], r["obs"]), f"{r['sigma']:g}",
+                           f"{r['linking']:.2f}", f"{r['success']:.0f}"]
+                          for r in res["noise_wide"]]), noise_cost_sentence(res["noise_wide"])]
+    if res.get("targets"):
+        gone = res.get("out_of_reach") or []
+        lines += ["", "Targets for `wide` W+L (issue #13):", "",
+                  *table(["target", "value", "required", "seeds", ""],
+                         [[name, f"{t['value']:.1f}" + (f" ({t['condition']})" if "condition"
+                                                        in t else ""), t["target"], t["n_seeds"],
+                           "met" if t["met"] else "missed"]
+                          for name, t in res["targets"].items()])[:-1],
+                  *(["", "- The extrapolation targets are over the reachable conditions: "
+                     f"{', '.join(gone)} (out of reach, see above) is left out of them."]
+                    if gone else []),
+                  "", "- Where a condition's episodes fail, by the person's placement after the "
+                  "drift: `python tools/placement_edges.py reports/runs/wide`."]
+    return [*lines, ""]
+
+
+def page(ctx: Context) -> Page:
+    res = ctx.results.get("generalization") or {}
+    p = Page("generalization", "Generalisation: randomised training, the grid and its controls "
+             "(beyond the paper)", markdown_lines(res))
+    if res:
+        bars = generalization_bars(pd.DataFrame(res["grid"]))
+        p.figure("fig_generalization.png", png(bars, 110),
+                 "Closed-loop success per grid condition (bars, ± s.d. over seeds) and the "
+                 "open-loop control (o), per representation and training domain.")
+    return p

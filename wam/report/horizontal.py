@@ -1,32 +1,83 @@
-"""The horizontal hold page (the paper shows it, with no number): the shipped horizontal
-policy's Table II rows, every horizontal run by its water model and algorithm, their online
-evaluations, the rendered holds and videos."""
+"""The horizontal hold (the paper shows it, with no number): the shipped horizontal policy's
+Table II rows beside the distribution over the seeds of ``groups.SEEDS_EXPERIMENT`` (the
+shipped recipe trained on every seed, issue #28), every horizontal run by water model and
+algorithm, their online evaluations, the rendered holds and videos."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import pandas as pd
 
-from . import fmt, water
-from .figures import GAMMA_H, fig7_holds
-from .page import Context, Page, table
+from . import water
+from .collect import Collection
+from .figures import GAMMA_H, fig7_holds, horizontal_online
+from .groups import SEEDS_EXPERIMENT
+from .page import Context, Page, add_videos, dist_cell, num, seeds_cell, table
+from .stats import distribution
 from .targets import findings_lines
-from .videos import add_videos
+
+CONDITIONS = ("horizontal", "horizontal-slim", "horizontal-stout")
+"""The lying standard, slim and stout bodies (``eval/success.csv`` conditions)."""
+
+
+def results(everything: Collection) -> dict[str, Any]:
+    """``results.json["horizontal_seeds"]`` (``{}`` without the experiment): its group (the one
+    with most seeds), ``seeds``, per condition the success (%) over seeds
+    (``stats.distribution``: each seed's 5 × 100 episodes), every seed's training wall time."""
+    runs = everything.complete_runs
+    runs = runs[runs["experiment"] == SEEDS_EXPERIMENT]
+    if runs.empty:
+        return {}
+    group = str(runs.groupby("group")["seed"].nunique().sort_index().idxmax())
+    runs = runs[runs["group"] == group].sort_values("seed")
+    success = everything.success[everything.success["group"] == group]
+    conditions = {c: distribution({int(s): 100.0 * float(v) for s, v in g.groupby("seed")[
+        "success"].mean().items()}) for c, g in success.groupby("condition") if c in CONDITIONS}
+    wall = {str(int(r.seed)): float(r.wall_time_s) for r in runs.itertuples()}
+    return {"group": group, "seeds": [int(s) for s in runs["seed"]],
+            "conditions": {c: conditions[c] for c in CONDITIONS if c in conditions},
+            "wall_time_s": wall, "total_wall_time_s": float(sum(wall.values()))}
+
+
+def seeds_rows(results: Mapping[str, Any]) -> list[list[str]]:
+    """Per condition: the shipped policy (batch mean ± s.d.) and the seeds' distribution."""
+    seeds = (results.get("horizontal_seeds") or {}).get("conditions") or {}
+    shipped = results.get("success") or {}
+    return [[c, f"{num(shipped[c]['mean'], 1)} ± {num(shipped[c]['std'], 2)}"
+             if shipped.get(c) else "—", dist_cell(seeds.get(c), 1), seeds_cell(seeds.get(c), 1)]
+            for c in CONDITIONS if shipped.get(c) or seeds.get(c)]
+
+
+def seeds_lines(results: Mapping[str, Any]) -> list[str]:
+    """The shipped policy beside every seed of the recipe (no seeds: nothing)."""
+    res = results.get("horizontal_seeds") or {}
+    if not res:
+        return []
+    return [f"The recipe on every seed (`{res['group']}`, seeds "
+            f"{', '.join(map(str, res['seeds']))}; each 5 × 100 episodes): success (%) mean "
+            "[95 % stratified-bootstrap interval], IQM over seeds, every seed's value, beside "
+            "the shipped policy (one seed, mean ± s.d. over its batches):", "",
+            *table(["condition", "shipped policy", "over seeds", "per seed"],
+                   seeds_rows(results))]
 
 
 def page(ctx: Context) -> Page:
     """The horizontal page (no data: says so)."""
     res = ctx.results
     p = Page("horizontal", "The horizontal hold (beyond the paper's numbers)", [])
-    rows = {c: r for c, r in (res.get("success") or {}).items()
-            if c.startswith("horizontal") and r}
+    rows = {c: r for c, r in (res.get("success") or {}).items() if c.startswith("horizontal")
+            and r}
     if rows:
         group = (res.get("groups") or {}).get("success", {}).get("horizontal", "?")
         p.lines += [f"Table II protocol on the lying body, one policy (`{group}`), mean ± "
                     "population s.d. over 5 batches of 100 episodes (success: final Γ_H > 1.5):",
                     "", *table(["condition", "success (%)", "episodes"],
-                               [[c, f"{fmt.num(r['mean'], 1)} ± {fmt.num(r['std'], 2)}",
+                               [[c, f"{num(r['mean'], 1)} ± {num(r['std'], 2)}",
                                  r["n_episodes"]] for c, r in rows.items()])]
         p.lines += findings_lines(res, {group}, only=group)
+    p.lines += seeds_lines(res)
     training = pd.DataFrame((res.get("water") or {}).get("training") or [])
     if not training.empty:
         p.lines += ["Every horizontal run (standard body, waves) by the water it trained in "
@@ -34,14 +85,14 @@ def page(ctx: Context) -> Page:
                     *table(["experiment", "water", "algo", "episodes", "seed", "success",
                             "mean final Γ_H"],
                            [[r.experiment, r.trained_water, r.algo, r.episodes, r.seed,
-                             f"{fmt.num(r.success, 1)} % of {r.n}", fmt.num(r.final_linking)]
+                             f"{num(r.success, 1)} % of {r.n}", num(r.final_linking)]
                             for r in training.itertuples()])]
-    online = water.online_table(ctx.everything.root)
+    online = water.online_table(ctx.everything)
     if not online.empty:
-        p.figure("fig_horizontal_online.png", water.online_figure(online),
+        p.figure("fig_horizontal_online.png", horizontal_online(online, water.SMOOTH),
                  "Online evaluation of the horizontal runs: final Γ_H of one deterministic "
                  f"episode every 10 training episodes, mean of {water.SMOOTH} evaluations.")
-    holds = water.horizontal_holds(ctx.everything.root)
+    holds = water.horizontal_holds(ctx.everything)
     if holds is not None:
         p.figure("fig_horizontal_holds.png", fig7_holds(*holds, gamma=GAMMA_H),
                  "Final holds of the shipped horizontal policy on the three bodies (pictures "

@@ -1,44 +1,44 @@
-"""What every page of the report is made of: the ``Context`` a page reads, the ``Page`` it
-returns (its markdown lines and its files), and the markdown helpers the pages share.
+"""What every page is made of: the ``Context`` a page reads, the ``Page`` it returns (markdown
+lines and files), the formatting every number goes through (a missing number reads ``n/a``, a
+missing text ``–``), and the single-run files pages show (Fig. 4/7, videos).
 
-A page is one module with a function ``page(ctx) -> Page``: it takes the grouped runs and the
-numbers of ``results.json`` (computed once, ``results``) and returns its text and figures;
-``write`` writes them. No page reads a run folder on its own.
+A page is one module with ``page(ctx) -> Page``: it reads the grouped runs and ``results.json``
+(computed once, ``results``) and returns its text and figures; ``write`` writes them.
 """
 
 from __future__ import annotations
 
 import io
+import json
+import math
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import pandas as pd
 from matplotlib.figure import Figure
 
 from .collect import Collection
-from .paper import PaperReference
+from .stats import PaperReference
 
 DPI = 200
 PAGES = {"generalization": "Generalisation", "water": "The person in water",
          "transport": "Transport after holding", "horizontal": "The horizontal hold",
          "provenance": "Cost and provenance"}
 """The pages beyond the paper: ``reports/<name>.md`` and its title (the main page links them)."""
+VIDEO_PREFIX = "video_"
+EVALUATE_CONTROLS = ("python -m wam.evaluate \"run_dir='{runs}'\" "
+                     "\"protocols=[generalization,controls]\"")
 
 
 @dataclass(frozen=True)
 class Context:
-    """Everything a page may show.
-
-    Attributes:
-        collection: the runs as the paper's sections show them (``groups.shown``).
-        everything: every run collected (all domains), for the pages beyond the paper.
-        results: the content of ``results.json``.
-        paper: the paper's reference numbers.
-        meta: the report command, commit, machine, calibration and reproduction timings.
-        out: the report's folder (links to files inside it are relative).
-    """
+    """What a page may show: ``collection`` (the runs as the paper's sections show them,
+    ``groups.shown``), ``everything`` (every run of every domain), ``results`` (results.json),
+    ``paper``, ``meta`` (command, commit, machine, calibration, reproduction) and ``out``."""
 
     collection: Collection
     everything: Collection
@@ -69,33 +69,149 @@ class Page:
         return scrub("\n".join([f"# {self.title}", "", *self.lines]).rstrip() + "\n")
 
 
-def png(fig: Figure) -> bytes:
-    """The figure as PNG bytes at the report's resolution."""
+def png(fig: Figure, dpi: int = DPI) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI)
+    fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
 
 
 def table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> list[str]:
     """A markdown table's lines, closed by an empty line."""
-    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+    head = ("| " + " | ".join(header) + " |").replace("|  |", "| |")
+    return [head, "|" + "---|" * len(header),
             *("| " + " | ".join(str(c) for c in row) + " |" for row in rows), ""]
 
 
 _ABSOLUTE = re.compile(r"(?<![\w.~])/(?:[\w.=+@-]+/)+")
-"""An absolute folder path (``/work/x/runs/``): the machine's, never the reader's."""
 
 
 def scrub(text: str) -> str:
-    """``text`` without machine paths: an absolute path keeps only what follows its last
-    ``runs/`` (``runs/...``) or, without one, its last component."""
+    """``text`` without machine paths: an absolute path keeps what follows its last ``runs/``."""
     def short(match: re.Match[str]) -> str:
-        path = match.group(0)
-        head, sep, tail = path.rpartition("/runs/")
+        _, sep, tail = match.group(0).rpartition("/runs/")
         return f"runs/{tail}" if sep else ""
     return _ABSOLUTE.sub(short, text)
 
 
 def link(name: str, title: str | None = None) -> str:
-    """A markdown link to a page beyond the paper."""
     return f"[{title or PAGES[name]}]({name}.md)"
+
+
+def _missing(x: Any) -> bool:
+    return x is None or (isinstance(x, float) and not math.isfinite(x))
+
+
+def num(x: Any, digits: int = 2) -> str:
+    """``x`` with ``digits`` decimals; ``n/a`` when missing or not finite."""
+    return "n/a" if _missing(x) else f"{x:.{digits}f}"
+
+
+def pct(x: Any) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:.1f}"
+
+
+def corr(x: Any) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:+.2f}"
+
+
+def text(x: Any) -> str:
+    return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else str(x)
+
+
+def unique(values: pd.Series) -> str:
+    return ", ".join(sorted({str(v) for v in values.dropna()})) or "n/a"
+
+
+def digits_of(x: float | None) -> int:
+    return 1 if x is not None and abs(x) >= 5 else 2
+
+
+def dist_cell(dist: Mapping[str, Any] | None, digits: int) -> str:
+    """``mean [lower, upper], IQM x (n seeds)``; ``mean (1 seed)``; ``—`` without data."""
+    if not dist:
+        return "—"
+    mean = num(dist["mean"], digits)
+    if dist.get("ci95") is None:
+        return f"{mean} (1 seed)"
+    lo, hi = dist["ci95"]
+    iqm = f", IQM {num(dist['iqm'], digits)}" if "iqm" in dist else ""
+    return f"{mean} [{num(lo, digits)}, {num(hi, digits)}]{iqm} ({dist['n']} seeds)"
+
+
+def seeds_cell(dist: Mapping[str, Any] | None, digits: int) -> str:
+    """Every seed's value: ``0: 98.2, 1: 97.0``."""
+    return ", ".join(f"{s}: {num(v, digits)}" for s, v in (dist or {}).get("seeds", {}).items())
+
+
+def primary_eval_dir(collection: Collection) -> Path | None:
+    """The evaluation folder of single-run figures (Fig. 4, Fig. 7, videos): the complete
+    upright, standard, W+L, σ = 0 run with ``eval/`` of the lowest seed, else the first."""
+    runs = collection.complete_runs
+    runs = runs[runs["has_eval"]]
+    if runs.empty:
+        return None
+    score = ((runs["obs"] != "wl").astype(int) * 8 + (runs["scenario"] != "upright").astype(int)
+             * 4 + (runs["body"] != "standard").astype(int) * 2
+             + (~np.isclose(runs["sigma"].astype(float), 0.0)).astype(int))
+    best = runs.assign(_score=score.to_numpy()).sort_values(["_score", "seed", "path"]).iloc[0]
+    return collection.root / best["path"] / "eval"
+
+
+def load_matrices(eval_dir: Path) -> dict[str, np.ndarray] | None:
+    """Arrays of ``eval/matrices.npz`` (W_U, L_U, Γ at the first/final step), or None."""
+    if not (eval_dir / "matrices.npz").exists():
+        return None
+    with np.load(eval_dir / "matrices.npz") as data:
+        return {k: np.asarray(data[k]) for k in data.files}
+
+
+def load_holds(eval_dir: Path) -> dict[str, dict] | None:
+    """``eval/holds.json`` ({condition: {linking, image}}), or None."""
+    path = eval_dir / "holds.json"
+    return json.loads(path.read_text(encoding="utf-8")) if path.exists() else None
+
+
+def episode_videos(collection: Collection) -> dict[str, Path]:
+    """``{name: gif}`` of every complete evaluated run's ``eval/videos/`` (``protocols=[video]``,
+    ``wam.transport video=true``), the primary evaluation's first; a name is never replaced."""
+    runs = collection.runs
+    dirs = [Path(d) for d in runs.loc[runs["complete"] & runs["has_eval"], "eval_dir"]]
+    primary = primary_eval_dir(collection)
+    if primary is not None and primary in dirs:
+        dirs.insert(0, dirs.pop(dirs.index(primary)))
+    out: dict[str, Path] = {}
+    for eval_dir in dirs:
+        for gif in sorted((eval_dir / "videos").glob("*.gif")):
+            out.setdefault(gif.stem, gif)
+    return out
+
+
+def add_videos(page: Page, ctx: Context, horizontal: bool) -> None:
+    """The upright (or horizontal) videos, each a relative link when inside the report's folder
+    (``reports/runs``: no second copy in git), else a copy ``video_<name>.gif``."""
+    lines, out, root = [], ctx.out.resolve(), ctx.everything.root
+    for name, gif in episode_videos(ctx.everything).items():
+        if name.startswith("horizontal") != horizontal:
+            continue
+        if gif.resolve().is_relative_to(out):
+            target = gif.resolve().relative_to(out).as_posix()
+        else:
+            target = f"{VIDEO_PREFIX}{name}.gif"
+            page.files[target] = gif.read_bytes()
+        run = gif.parent.parent.parent
+        where = run.relative_to(root) if run.is_relative_to(root) else run.name
+        lines += [f"![{name}]({target})", "", f"*{name.replace('_', ' ')}* (`{where}`, the "
+                  "first deterministic episode of the video protocol)", ""]
+    if lines:
+        page.lines += ["## Videos", "", *lines]
+
+
+def report_groups(results: Mapping[str, Any]) -> list[str]:
+    """Every group the report shows (the paper sections', the protocols', the seeds')."""
+    shown = results.get("groups") or {}
+    out = [*(shown.get("training") or {}).values(), *(shown.get("success") or {}).values(),
+           shown.get("noise") or "", *(shown.get("transport") or {}).values()]
+    for res in (results.get("protocols") or {}).values():
+        out += list(res["groups"].values())
+    out.append((results.get("horizontal_seeds") or {}).get("group") or "")
+    return [g for g in dict.fromkeys(out) if g]

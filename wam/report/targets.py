@@ -1,11 +1,11 @@
-"""The report's one target mechanism: ``targets.yaml`` (the claims of the summary, the
-horizontal hold's goal, the generalisation targets) and ``findings/`` (hand-written texts).
+"""The report's one target mechanism: ``targets.yaml`` (the summary's claims and their goals,
+the horizontal hold's goal, the generalisation targets, the cost target) and ``findings/``.
 
-A finding is a markdown file whose front matter names the run group (``group``) and the commit
-(``commit``) it was written for and the numbers it cites (``checks``: ``results.json`` paths,
-``/``-separated, with the value as written). It is shown only when its group is one the report
-shows and every check still reads the same at the written precision; otherwise it is a stale
-finding, listed on the provenance page, never shown as if it were about these runs.
+A finding is a hand-written markdown file whose front matter names the run group (``group``)
+and commit (``commit``) it was written for and the numbers it cites (``checks``: ``/``-separated
+``results.json`` paths with the value as written). It is shown only when its group is shown and
+every check still reads the same at the written precision; else it is listed as stale on the
+provenance page, never shown as if it were about these runs.
 """
 
 from __future__ import annotations
@@ -25,18 +25,13 @@ FINDINGS_DIR = HERE / "findings"
 
 
 @functools.lru_cache(maxsize=4)
-def _load(path: Path) -> dict[str, Any]:
+def load_targets(path: Path = TARGETS_FILE) -> dict[str, Any]:
+    """``targets.yaml``: ``claims`` (a list), ``horizontal``, ``generalization``, ``cost``."""
     return yaml.safe_load(path.read_text(encoding="utf-8"))
 
 
-def load_targets(path: Path = TARGETS_FILE) -> dict[str, Any]:
-    """``targets.yaml`` as data: ``claims`` (a list), ``horizontal`` and ``generalization``."""
-    return _load(path)
-
-
 def lookup(tree: Any, path: Sequence[str | int]) -> Any:
-    """``tree[path[0]][path[1]]...`` (text keys that are integers index lists); None where a
-    key is missing."""
+    """``tree[path[0]][path[1]]...`` (integer text indexes lists); None where a key is missing."""
     value = tree
     for key in path:
         try:
@@ -56,9 +51,14 @@ def paper_value(paper: Mapping[str, Any], claim: Mapping[str, Any]) -> float | N
 
 
 def goal_of(paper: Mapping[str, Any], claim: Mapping[str, Any]) -> float | None:
-    """The goal the claim's interval is compared with (``paper``: the paper's number)."""
+    """The goal a claim's interval is compared with (``paper``: the paper's number)."""
     goal = claim.get("goal")
     return paper_value(paper, claim) if goal == "paper" else None if goal is None else float(goal)
+
+
+def target(value: float, goal: float, unit: str, **extra: Any) -> dict[str, Any]:
+    """A value against a ``>=`` goal: ``{value, target, met, ...extra}``."""
+    return {"value": value, "target": f">= {goal:g} {unit}", **extra, "met": value >= goal}
 
 
 @dataclass(frozen=True)
@@ -87,15 +87,10 @@ class Finding:
 
 
 def load_findings(folder: Path = FINDINGS_DIR) -> list[Finding]:
-    """Every finding of ``folder``, by file name.
-
-    Raises:
-        ValueError: a file without front matter (group, commit, checks) or ``# title``.
-    """
+    """Every finding of ``folder`` by file name (``ValueError``: no front matter or title)."""
     out = []
     for path in sorted(folder.glob("*.md")):
-        text = path.read_text(encoding="utf-8")
-        _, sep, rest = text.partition("---\n")
+        _, sep, rest = path.read_text(encoding="utf-8").partition("---\n")
         front, sep2, body = rest.partition("\n---\n")
         meta = yaml.safe_load(front) if sep and sep2 else None
         lines = body.strip().splitlines()
@@ -112,8 +107,7 @@ def load_findings(folder: Path = FINDINGS_DIR) -> list[Finding]:
 
 def findings_lines(results: Mapping[str, Any], groups: set[str],
                    findings: Sequence[Finding] | None = None, only: str | None = None) -> list[str]:
-    """The findings that describe these runs (of ``only``'s group, when given), each as a
-    bullet naming its group and commit; ``[]`` without."""
+    """The findings that describe these runs (of ``only``'s group, when given), as bullets."""
     shown = [f for f in (load_findings() if findings is None else findings)
              if f.stale(results, groups) is None and (only is None or f.group == only)]
     return [*(f"- **{f.title}** (written for {f.group} at {f.commit}; its numbers checked "

@@ -13,6 +13,8 @@
 #   shipped horizontal policy's success, results.json["success"]["horizontal"]["mean"].
 # generalization: the targets of the `wide` W+L policies (issue #13), read by
 #   wam/report/generalization.py.
+# cost: issue #13's cost target for the whole `nox -s reproduce` on the 2-core machine
+#   (minutes; results.json["compute"]["target_min"]).
 claims:
   - claim: "Table II standard body, success (%)"
     path: [table2, standard]
@@ -104,3 +106,5 @@ generalization:
   extrapolation_mean: 90.0
   extrapolation_min: 75.0
   drift_gap: 20.0
+cost:
+  target_min: 150.0

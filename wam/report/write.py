@@ -1,10 +1,8 @@
 """The only module of wam.report that writes files: every page, its figures, the tables and
-results.json.
-
-The numbers are computed once (``results``), each page is one module that turns them and the
-grouped runs into its text and figures (``page.Page``), and everything is rendered in memory
-before it is written with ``wam.files.atomic_write_bytes``, so a reader never sees a
-half-written report. Report files of an earlier report that have no data now are removed.
+results.json. The numbers are computed once (``results``), each page is one module turning
+them and the grouped runs into its text and figures (``page.Page``), and everything is
+rendered in memory before it is written atomically (``wam.files.atomic_write_bytes``); report
+files of an earlier report that have no data now are removed.
 """
 
 from __future__ import annotations
@@ -17,30 +15,18 @@ from typing import Any
 
 from wam.files import atomic_write_bytes
 
-from . import (
-    cost,
-    generalization,
-    generalization_page,
-    horizontal,
-    paper_page,
-    provenance,
-    transport_page,
-    videos,
-    water,
-)
+from . import generalization, horizontal, provenance, summary, transport, water
 from .collect import Collection
 from .groups import shown
-from .page import PAGES, Context
-from .paper import PaperReference, load_paper_reference
-from .results import protocol_results, results_dict
-from .tables import OBS_ORDER, success_table
-from .transport_stats import transport_table
+from .page import PAGES, VIDEO_PREFIX, Context
+from .results import report_results
+from .stats import OBS_ORDER, PaperReference, load_paper_reference, success_table
 
-MODULES = (paper_page, generalization_page, water, transport_page, horizontal, provenance)
+MODULES = (summary, generalization, water, transport, horizontal, provenance)
 """The pages, the main page first (``reports/README.md``, then ``reports/<name>.md``)."""
 OWNED = ("README.md", *(f"{name}.md" for name in PAGES), "results.json", "table_success.md",
          "table_success.csv", "table_transport.md", "table_transport.csv", "fig*.png",
-         "transport_*_frames.png", f"{videos.PREFIX}*.gif")
+         "transport_*_frames.png", f"{VIDEO_PREFIX}*.gif")
 """The report's own files: those of them a report does not write are stale and removed."""
 
 
@@ -53,26 +39,18 @@ def _json_default(obj: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
-def write_report(
-    collection: Collection,
-    out_dir: str | Path,
-    meta: Mapping[str, Any] | None = None,
-    *,
-    everything: Collection | None = None,
-    expected_obs: Sequence[str] = OBS_ORDER,
-    expected_seeds: Sequence[int] = range(5),
-    scenario: str = "upright",
-    body: str = "standard",
-    sigma: float = 0.0,
-    paper: PaperReference | None = None,
-) -> list[Path]:
+def write_report(collection: Collection, out_dir: str | Path,
+                 meta: Mapping[str, Any] | None = None, *, everything: Collection | None = None,
+                 expected_obs: Sequence[str] = OBS_ORDER, expected_seeds: Sequence[int] = range(5),
+                 scenario: str = "upright", body: str = "standard", sigma: float = 0.0,
+                 paper: PaperReference | None = None) -> list[Path]:
     """Write every page, its figures, the tables and results.json to ``out_dir``.
 
     Args:
         collection: the runs of the paper's domain (``collect``).
         out_dir: the report's folder (created if absent).
         meta: the report's command, commit, machine, time, calibration and reproduction.
-        everything: every run of every domain (default: ``collection``), for the pages beyond
+        everything: every run of every domain (default ``collection``), for the pages beyond
             the paper (generalisation, water, horizontal, cost).
         expected_obs, expected_seeds: the runs the report expects (missing ones are listed).
         scenario, body, sigma: the training condition compared.
@@ -81,28 +59,22 @@ def write_report(
     Returns:
         The written paths.
     """
-    start = time.perf_counter()
-    out = Path(out_dir)
-    meta = dict(meta or {})
+    start, out, meta = time.perf_counter(), Path(out_dir), dict(meta or {})
     paper = load_paper_reference() if paper is None else paper
     everything = collection if everything is None else everything
-    results = results_dict(collection, paper, expected_obs, expected_seeds, scenario, body, sigma)
-    results["protocols"] = protocol_results(collection, scenario, body, sigma,
-                                            meta.get("calibration"))
-    results["generalization"] = generalization.results(everything.root, meta.get("calibration"))
-    results["water"] = water.results(everything.root, meta.get("calibration"))
-    results["compute"] = cost.results(everything.root)
-    payload: dict[str, bytes] = {}
+    results = report_results(collection, everything, paper, meta, expected_obs, expected_seeds,
+                             scenario, body, sigma)
     shown_runs = shown(collection, scenario, body, sigma)
+    payload: dict[str, bytes] = {}
     table = success_table(shown_runs.success, paper)
     if not table.empty:
         payload["table_success.csv"] = table.to_csv(index=False, float_format="%.4f").encode()
-        payload["table_success.md"] = "\n".join(paper_page.table2_lines(
+        payload["table_success.md"] = "\n".join(summary.table2_lines(
             table, results["groups"]["success"])).encode()
-    ttable = transport_table(shown_runs.transport)
+    ttable = transport.transport_table(shown_runs.transport)
     if not ttable.empty:
         payload["table_transport.csv"] = ttable.to_csv(index=False, float_format="%.4f").encode()
-        payload["table_transport.md"] = "\n".join(transport_page.table_lines(ttable)).encode()
+        payload["table_transport.md"] = "\n".join(transport.table_lines(ttable)).encode()
     payload["results.json"] = (
         json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n").encode()
     meta["wall_time_s"] = float(meta.get("wall_time_s") or 0.0) + time.perf_counter() - start
@@ -111,13 +83,10 @@ def write_report(
         page = module.page(ctx)
         payload.update(page.files)
         payload[f"{page.name}.md"] = page.text().encode("utf-8")
-    written = []
     for name, data in payload.items():
         atomic_write_bytes(out / name, data)
-        written.append(out / name)
     for pattern in OWNED:
         for old in out.glob(pattern):
             if old.name not in payload:
                 old.unlink(missing_ok=True)
-    return written
-
+    return [out / name for name in payload]
