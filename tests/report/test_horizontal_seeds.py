@@ -1,0 +1,79 @@
+"""Issue #28: the horizontal recipe over every seed beside the shipped policy (a fixture made
+of the shipped run copied as five seeds with perturbed success)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from wam.report import collect, write_report
+
+SHIPPED = (Path(__file__).resolve().parents[2] / "reports" / "runs"
+           / "horizontal_buoyant_perceive_envs16" / "horizontal-standard-wl-sigma0.0-16b8cead"
+           / "seed=2")
+
+
+def _copy(run: Path, to: Path, experiment: str | None = None, seed: int | None = None,
+          drop: int = 0) -> None:
+    (to / "eval").mkdir(parents=True)
+    for name in ("summary.json", "episodes.csv", "online_eval.csv"):
+        if (run / name).exists():
+            shutil.copy(run / name, to / name)
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    summary = json.loads((run / "summary.json").read_text())
+    if experiment is not None:
+        config["experiment"], config["seed"], summary["seed"] = experiment, seed, seed
+        summary["wall_time_s"] = 3600.0 * (1 + seed)
+    (to / "config.yaml").write_text(yaml.safe_dump(config))
+    (to / "summary.json").write_text(json.dumps(summary))
+    success = pd.read_csv(run / "eval" / "success.csv")
+    success.loc[success.index[:drop], "success"] = 0  # the first `drop` episodes fail
+    success.to_csv(to / "eval" / "success.csv", index=False)
+
+
+@pytest.mark.skipif(not SHIPPED.is_dir(), reason="the shipped horizontal run is not there")
+def test_seeds_are_a_distribution_beside_the_shipped_policy(tmp_path: Path) -> None:
+    root = tmp_path / "runs"
+    _copy(SHIPPED, root / "horizontal_buoyant_perceive_envs16" / "h" / "seed=2")
+    for seed in range(5):
+        _copy(SHIPPED, root / "horizontal_seeds" / "h" / f"seed={seed}", "horizontal_seeds",
+              seed, drop=50 * seed)
+    everything = collect(root, domain=None)
+    write_report(collect(root), tmp_path / "out", everything=everything)
+    res = json.loads((tmp_path / "out" / "results.json").read_text())
+    shipped = res["success"]["horizontal"]
+    assert shipped["mean"] == pytest.approx(97.4)  # the shipped policy's own row stays
+    assert res["groups"]["success"]["horizontal"].startswith("horizontal_buoyant_perceive_envs16/")
+    seeds = res["horizontal_seeds"]
+    assert seeds["seeds"] == [0, 1, 2, 3, 4]
+    assert set(seeds["conditions"]) == {"horizontal", "horizontal-slim", "horizontal-stout"}
+    standard = seeds["conditions"]["horizontal"]
+    assert standard["n"] == 5 and standard["ci95"] is not None and "iqm" in standard
+    episodes = everything.success[everything.success["condition"] == "horizontal"]
+    per = episodes[episodes["experiment"] == "horizontal_seeds"].groupby("seed")["success"]
+    assert standard["seeds"] == {str(s): pytest.approx(100 * v) for s, v in per.mean().items()}
+    assert seeds["wall_time_s"] == {str(s): 3600.0 * (1 + s) for s in range(5)}
+    assert seeds["total_wall_time_s"] == 3600.0 * 15
+    page = (tmp_path / "out" / "horizontal.md").read_text()
+    readme = (tmp_path / "out" / "README.md").read_text()
+    for text in (page, readme):
+        assert "| condition | shipped policy | over seeds | per seed |" in text
+        assert "| horizontal | 97.4 ± 1.36 | " in text
+        assert f"0: {standard['seeds']['0']:.1f}, 1: {standard['seeds']['1']:.1f}" in text
+    cost = (tmp_path / "out" / "provenance.md").read_text()
+    assert "seed 0 60.0 min, seed 1 120.0 min" in cost and "900.0 min in all" in cost
+    assert "horizontal_seeds/h" not in cost.split("## Missing or failed runs")[1].split("##")[0]
+
+
+def test_without_seeds_nothing_is_added(tmp_path: Path) -> None:
+    from wam.report import horizontal, summary
+
+    assert horizontal.seeds_lines({"success": {}}) == []
+    assert horizontal.results(collect(tmp_path, domain=None)) == {}
+    assert "Over every seed" not in "\n".join(summary.horizontal_line(
+        {"success": {"horizontal": {"mean": 97.4, "std": 1.36}}}))
