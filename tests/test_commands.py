@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from wam import commands
-from wam.reproduce import legacy_preset
+from wam.reproduce.__main__ import legacy_preset
 
 PACKAGE = Path(__file__).resolve().parent.parent / "wam"
 CONF = PACKAGE.parent / "conf"

@@ -13,6 +13,8 @@ import pytest
 import yaml
 
 from wam import reproduce
+from wam.reproduce import check as check_module
+from wam.reproduce.check import compare
 from wam.runs.folders import find_run
 from wam.runs.identity import run_name
 from wam.stages import Stage
@@ -109,9 +111,9 @@ def test_compare_ignores_transport_rows() -> None:
     committed = {"success": success, "noise": {"0.0": [1.0, 1.5]},
                  "transport": {"lift (self-support 50 %)": {}, "lift (full weight)": {}}}
     fresh = {"success": success, "noise": {"0.0": [1.0, 1.5]}, "transport": {}}
-    assert reproduce.compare(committed, fresh, reproduce.SUCCESS_TOLERANCE_PCT) == []
+    assert compare(committed, fresh, check_module.SUCCESS_TOLERANCE_PCT) == []
     fresh["success"] = {"standard": {"mean": 97.0}}
-    assert reproduce.compare(committed, fresh, 0.5) == ["success[standard] 97.00 vs 99.00"]
+    assert compare(committed, fresh, 0.5) == ["success[standard] 97.00 vs 99.00"]
 
 
 def test_publish_copies_only_the_chains_experiments(tmp_path: Path) -> None:
@@ -270,9 +272,10 @@ def test_a_train_stage_makes_the_run_the_sweep_made(experiment: str, job: int) -
 def test_check_reevaluates_every_shipped_policy_and_compares(
         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], drift: float) -> None:
     """``--check`` evaluates each shipped policy (one stage per run folder, its protocols) and
-    fails when the fresh tables move beyond the tolerance."""
+    the recipe's (``CHECK_RUNS``: Table II, floating, noise), and fails when the fresh tables
+    move beyond the tolerance."""
     seen: list[Stage] = []
-    monkeypatch.setattr(reproduce, "run_stages",
+    monkeypatch.setattr(check_module, "run_stages",
                         lambda stages, jobs, timings, cwd, logs: seen.extend(stages))
 
     def report(stage: str, args: list[str], timings: dict) -> None:
@@ -284,11 +287,43 @@ def test_check_reevaluates_every_shipped_policy_and_compares(
         out.mkdir(parents=True)
         (out / "results.json").write_text(json.dumps(results))
 
-    monkeypatch.setattr(reproduce, "_run", report)
-    assert reproduce.check(jobs=2) == (1 if drift else 0)
-    experiments = [w["experiment"] for w in reproduce.EVAL_RUNS]
+    monkeypatch.setattr(check_module, "_run", report)
+    assert check_module.check(jobs=2) == (1 if drift else 0)
+    experiments = [w["experiment"] for w in (*reproduce.EVAL_RUNS, *check_module.CHECK_RUNS)]
     assert [Path(str(s.folder)).parts[-3] for s in seen] == experiments
     assert all(s.name == "evaluate" and s.args[:2] == ["-m", "wam.evaluate"] for s in seen)
     assert all(s.args[-1] == "vec_env=dummy" for s in seen)
+    assert seen[-1].args[3] == "protocols=[success,floating,noise]"
     out = capsys.readouterr().out
     assert ("FAILED" in out) == bool(drift) and "2 at a time" in out
+
+
+def test_compare_checks_every_seed_of_the_protocol_tables() -> None:
+    """A seed's Table II value moving by more than the tolerance fails, a Γ row is held to
+    ``LINKING_TOLERANCE``, and a seed missing from the fresh tables fails."""
+    def tables(success: float, linking: float, seeds: tuple[str, ...] = ("0", "1")) -> dict:
+        return {"protocols": {"recipe": {
+            "table2": {"standard": {"mean": success, "seeds": {s: success for s in seeds}}},
+            "noise": {"final_linking_0.3": {"seeds": {s: linking for s in seeds}}}}}}
+
+    committed = tables(99.0, 1.80)
+    assert compare(committed, tables(99.4, 1.8009), 0.5) == []
+    assert compare(committed, tables(98.0, 1.80), 0.5) == [
+        "recipe.table2.standard[0] 98.0 vs 99.0", "recipe.table2.standard[1] 98.0 vs 99.0"]
+    assert compare(committed, tables(99.0, 1.79), 0.5) == [
+        "recipe.noise.final_linking_0.3[0] 1.79 vs 1.8",
+        "recipe.noise.final_linking_0.3[1] 1.79 vs 1.8"]
+    assert compare(committed, tables(99.0, 1.80, ("0",)), 0.5) == [
+        "recipe.table2.standard[1] None vs 99.0", "recipe.noise.final_linking_0.3[1] None vs 1.8"]
+
+
+def test_forget_outputs_deletes_only_the_protocols_files(tmp_path: Path) -> None:
+    """Before the check re-evaluates a run, the files of the protocols it runs go (so only
+    fresh ones are read); the run's other evaluations (grid, controls) stay."""
+    ev = tmp_path / "eval"
+    (ev / "holds").mkdir(parents=True)
+    for name in ("success.csv", "noise.csv", "controls.csv", "generalization.csv",
+                 "holds/a.png", "holds.json"):
+        (ev / name).write_text("x")
+    check_module.forget_outputs(tmp_path, "protocols=[success,floating,noise,pictures]")
+    assert sorted(p.name for p in ev.iterdir()) == ["controls.csv", "generalization.csv"]

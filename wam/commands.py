@@ -53,7 +53,7 @@ COMMANDS = (
             "hold, release and drag, lift or cradle-lift the person -> <run>/eval/transport.csv"),
     Command("python -m wam.report", "wam.report.__main__", "argparse",
             "collect runs into figures, tables, results.json and the report README"),
-    Command("python -m wam.reproduce", "wam.reproduce", "argparse",
+    Command("python -m wam.reproduce", "wam.reproduce.__main__", "argparse",
             "the whole chain (train, evaluate, publish, report), timed; --check, --preset"),
     Command("python -m wam.calibrate", "wam.calibrate", "argparse",
             "the scene's calibration: scripted holds, zero and random policies, both waters"),

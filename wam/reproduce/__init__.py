@@ -22,7 +22,8 @@ Presets:
   water (``task=cradle``), and the calibration's scripted holds and lifts in both waters.
 - ``smoke``: the same chain on a tiny budget into a scratch folder (a few minutes).
 ``--check`` regenerates the tables from the committed policies in ``reports/runs`` and fails
-when they differ from the committed ``reports/results.json`` beyond the stated tolerance.
+when they differ from the committed ``reports/results.json`` beyond the stated tolerance
+(``wam.reproduce.check``).
 
 Every training run, evaluation and transport is its own process; ``--jobs N`` (default 2)
 runs N at a time (``wam.stages``: an experiment's evaluations start once its runs are trained,
@@ -33,18 +34,14 @@ same run as the ``-m`` sweep gives.
 
 from __future__ import annotations
 
-import argparse
 import functools
-import json
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-from wam.agents.manifest import check_manifest, write_manifest
-from wam.commands import ArgumentParser
+from wam.agents.manifest import write_manifest
 from wam.files import atomic_write_json
 from wam.protocols import PROTOCOLS, runs_on
 from wam.provenance import git_commit, machine
@@ -52,7 +49,7 @@ from wam.runs.folders import find_run, matching_runs, read_config
 from wam.runs.sweeps import sweep_file_jobs
 from wam.stages import Stage, join, run_stages
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 REPORTS = ROOT / "reports"
 PUBLISHED = REPORTS / "runs"
 MANIFEST = REPORTS / "policies.json"
@@ -90,8 +87,6 @@ by side keep the cores busy anyway, and in-process envs save the pipes and pickl
 quiet: two 400-episode wide trainings at once 32.8 s against 38.3 s with subprocess envs; 200
 evaluation episodes 7.9 CPU-s against 9.4."""
 RUN_FILES = ("config.yaml", "summary.json", "episodes.csv", "online_eval.csv")
-SUCCESS_TOLERANCE_PCT = 0.5
-LINKING_TOLERANCE = 1e-3
 
 SMOKE_TRAIN = ["train=smoke", "train.episodes=32", "seed=0", "algo.n_envs=2", "algo.n_steps=10",
                "algo.batch_size=20", "algo.n_epochs=2", "train.final_eval_episodes=4"]
@@ -262,138 +257,3 @@ def transport_stages(preset: str, run_dir: Path) -> list[tuple[str, list[str]]]:
     extra = SMOKE_TRANSPORT if preset == "smoke" else []
     return [(stage, ["-m", "wam.transport", f"run_dir='{run_dir}'", *task, *extra])
             for stage, task in TRANSPORTS]
-
-
-def check(tolerance_pct: float = SUCCESS_TOLERANCE_PCT, jobs: int = 1) -> int:
-    """Re-evaluate the committed policies (``jobs`` at a time) and compare the tables with
-    ``reports/results.json``."""
-    committed = json.loads((REPORTS / "results.json").read_text())
-    timings: dict[str, float] = {}
-    t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory() as tmp:
-        runs = Path(tmp) / "runs"
-        shutil.copytree(PUBLISHED, runs)
-        try:
-            problems = check_manifest(MANIFEST, ROOT, runs, PUBLISHED)
-        except ValueError as err:
-            problems = [str(err)]
-        if problems:
-            more = f" (+{len(problems) - 1} more)" if len(problems) > 1 else ""
-            shown = MANIFEST.relative_to(ROOT) if MANIFEST.is_relative_to(ROOT) else MANIFEST
-            print(f"error: shipped policy does not match {shown}: "
-                  f"{problems[0]}{more}", file=sys.stderr)
-            return 2
-        stages = []
-        for run in shipped_runs(runs):
-            if (run / "final_model.zip").exists():
-                shutil.rmtree(run / "eval", ignore_errors=True)
-                stages.append(Stage("evaluate", ["-m", "wam.evaluate", f"run_dir='{run}'",
-                                                 *evaluation_args(run, True),
-                                                 *(IN_PROCESS_EVAL if jobs > 1 else [])],
-                                    str(run)))
-        run_stages(stages, jobs, timings, ROOT, Path(tmp) / "logs" if jobs > 1 else None)
-        _run("report", ["-m", "wam.report", "--runs", str(runs), "--out", f"{tmp}/reports",
-                        "--no-evaluate"], timings)
-        fresh = json.loads((Path(tmp) / "reports" / "results.json").read_text())
-    problems = compare(committed, fresh, tolerance_pct)
-    for line in problems:
-        print(f"[check] {line}")
-    print(f"[check] {'FAILED' if problems else 'tables reproduced'} "
-          f"(tolerance: success ±{tolerance_pct} pp, Γ ±{LINKING_TOLERANCE}); "
-          f"{time.perf_counter() - t0:.0f} s wall, {jobs} at a time")
-    return 1 if problems else 0
-
-
-def compare(committed: dict, fresh: dict, tolerance_pct: float) -> list[str]:
-    """Differences between two results.json tables beyond the tolerances."""
-    problems = []
-    for condition, ref in (committed.get("success") or {}).items():
-        new = (fresh.get("success") or {}).get(condition)
-        if ref is None:
-            continue
-        if new is None:
-            problems.append(f"success[{condition}] missing in the fresh tables")
-        elif abs(new["mean"] - ref["mean"]) > tolerance_pct:
-            problems.append(f"success[{condition}] {new['mean']:.2f} vs {ref['mean']:.2f}")
-    fresh_grid = {(r["condition"], r["domain"], r["obs"]): r
-                  for r in (fresh.get("generalization") or {}).get("grid", [])}
-    for ref in (committed.get("generalization") or {}).get("grid", []):
-        key = (ref["condition"], ref["domain"], ref["obs"])
-        new = fresh_grid.get(key)
-        if new is None:
-            problems.append(f"generalization{list(key)} missing in the fresh tables")
-            continue
-        for col in ("closed_mean", "open_mean", "shuffled_mean"):
-            a, b = ref.get(col), new.get(col)
-            if (a is None) != (b is None) or (a is not None and abs(a - b) > tolerance_pct):
-                problems.append(f"generalization{list(key)}.{col} {b} vs {a}")
-    for sigma, ref in (committed.get("noise") or {}).items():
-        new = (fresh.get("noise") or {}).get(sigma)
-        if ref is None:
-            continue
-        if new is None or len(new) != len(ref):
-            problems.append(f"noise[{sigma}] missing or of another length")
-            continue
-        worst = max(abs(a - b) for a, b in zip(new, ref, strict=True))
-        if worst > LINKING_TOLERANCE:
-            problems.append(f"noise[{sigma}] differs by {worst:.4f}")
-    return problems
-
-
-def _jobs(text: str) -> int:
-    """``--jobs``: an integer >= 1 (argparse reports the ValueError as one line)."""
-    if not text.isdigit() or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: an integer >= 1")
-    return int(text)
-
-
-def legacy_preset(argv: list[str]) -> list[str]:
-    """``argv`` with Hydra's spelling ``preset=NAME`` as argparse's ``--preset=NAME``.
-
-    This is an argparse tool (``python -m wam`` lists the conventions); ``preset=smoke`` is what
-    ``nox -s reproduce -- preset=smoke`` was documented with, so it keeps working, with a note
-    on stderr naming the spelling to use.
-
-    Args:
-        argv: the command-line arguments.
-
-    Returns:
-        The arguments for ``argparse``.
-    """
-    out = []
-    for arg in argv:
-        if arg.startswith("preset="):
-            print(f"note: {arg} is spelled --{arg} (argparse); accepted", file=sys.stderr)
-            arg = f"--{arg}"
-        out.append(arg)
-    return out
-
-
-def main(argv: list[str] | None = None) -> int:
-    """CLI: ``--preset full|smoke`` or ``--check`` (``--runs DIR``: another runs root)."""
-    parser = ArgumentParser(prog="python -m wam.reproduce", description=__doc__)
-    parser.add_argument("--preset", choices=("full", "smoke"), default="full")
-    parser.add_argument("--runs", type=Path, default=None, help="runs root (default: runs/)")
-    parser.add_argument("--check", action="store_true", help="reproduce the committed tables")
-    parser.add_argument("--jobs", type=_jobs, default=DEFAULT_JOBS,
-                        help=f"processes at a time (default {DEFAULT_JOBS}; 1: one after "
-                        "another, output on the console)")
-    args = parser.parse_args(legacy_preset(sys.argv[1:] if argv is None else argv))
-    if args.check:
-        return check(jobs=args.jobs)
-    if args.preset == "smoke":
-        scratch = Path(tempfile.mkdtemp(prefix="wam-smoke-"))
-        runs, out = args.runs or scratch / "runs", scratch / "reports"
-    else:
-        runs, out = args.runs or ROOT / "runs", REPORTS
-    t0 = time.perf_counter()
-    timings = chain(args.preset, runs, out, args.jobs)
-    width = max(map(len, [*timings, "total"]))
-    for stage, seconds in timings.items():
-        print(f"[reproduce] {stage:{width}s} {seconds:8.1f} s")
-    print(f"[reproduce] {'total':{width}s} {time.perf_counter() - t0:8.1f} s -> {out}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
