@@ -30,9 +30,12 @@ def _install(session: nox.Session) -> None:
 @nox.session
 def tests(session: nox.Session) -> None:
     """The default test suite (fast tests; slow ones are in the ``slow`` session), on two
-    worker processes (pytest-xdist: the machine's two cores)."""
+    worker processes (pytest-xdist: the machine's two cores). ``--dist loadgroup`` keeps the
+    tests that share a module's trained runs on one worker (``tests/conftest.py`` groups them),
+    so those runs are trained once, not once per worker."""
     _install(session)
-    session.run("pytest", "-q", "-p", "no:cacheprovider", "-n", "2", *session.posargs, env=ENV)
+    session.run("pytest", "-q", "-p", "no:cacheprovider", "-n", "2", "--dist", "loadgroup",
+                *session.posargs, env=ENV)
 
 
 @nox.session

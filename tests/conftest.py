@@ -12,7 +12,6 @@ from pathlib import Path
 from types import ModuleType
 
 import pytest
-
 from hypothesis import settings as _hypothesis_settings
 
 # The suite draws the same hypothesis examples on every run and machine (derandomize), so CI
@@ -71,6 +70,26 @@ def run_cli(module: str, *args: str, timeout: float = 300,
     (``input``: the text fed to its stdin)."""
     return subprocess.run(wam_command(module, *args), cwd=REPO_ROOT, env=subprocess_env(),
                           capture_output=True, text=True, timeout=timeout, input=input)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Keep each test module's shared fixtures on one xdist worker.
+
+    A test that asks for a module- or session-scoped fixture defined in its own module (say the
+    trained runs of ``tests/deploy/test_deploy.py``) joins that module's ``xdist_group``, so
+    ``-n 2 --dist loadgroup`` (the nox ``tests`` session) builds the fixture once rather than
+    once per worker. Without ``--dist loadgroup`` the marks change nothing.
+    """
+    for item in items:
+        module = item.nodeid.split("::")[0]
+        info = getattr(item, "_fixtureinfo", None)
+        if info is None:
+            continue
+        for name in info.names_closure:
+            defs = info.name2fixturedefs.get(name) or ()
+            if any(d.scope in ("module", "session") and d.baseid == module for d in defs):
+                item.add_marker(pytest.mark.xdist_group(module))
+                break
 
 
 @pytest.fixture(scope="session")
