@@ -110,6 +110,7 @@ def test_meta_json(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
     assert (meta["batches"], meta["episodes"]) == (2, 4)
     assert meta["command"].startswith("python -m wam.evaluate run_dir=")
     assert meta["git_commit"] and meta["machine"] and meta["wall_time_s"] > 0
+    assert meta["cpu"]["model"] and "kernel_pins" in meta["cpu"]
     assert meta["calls"] == [{k: v for k, v in meta.items() if k != "calls"}]
     assert f"evaluated {out.parent}" in proc.stdout
     assert [p.name for p in out.iterdir() if p.name.startswith(".")] == []

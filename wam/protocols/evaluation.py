@@ -17,7 +17,7 @@ from omegaconf import DictConfig
 from wam.config import load_grid
 from wam.files import atomic_write_json
 from wam.protocols import runs_on
-from wam.protocols.common import PICTURE_SEED, load_run, write_csv
+from wam.protocols.common import load_run, write_csv
 from wam.protocols.controls import controls_protocol
 from wam.protocols.generalization import generalization_protocol, reachable
 from wam.protocols.noise import noise_protocol
@@ -25,7 +25,7 @@ from wam.protocols.pictures import pictures
 from wam.protocols.success import floating_conditions, success_protocol, table_conditions
 from wam.protocols.video import video_protocol
 from wam.protocols.waters import water_protocol
-from wam.provenance import eval_calls, git_commit, machine
+from wam.provenance import cpu, eval_calls, git_commit, machine
 
 
 def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
@@ -83,12 +83,11 @@ def evaluate_run(run_dir: Path, ecfg: DictConfig) -> Path:
     if selected("pictures"):
         atomic_write_json(out / "holds.json", pictures(cfg, model, shown, out))
     if selected("video"):
-        atomic_write_json(out / "videos.json", video_protocol(cfg, model, shown, out,
-                                                              PICTURE_SEED, {"offset": [0.0, 0.0]}))
+        atomic_write_json(out / "videos.json", video_protocol(cfg, model, shown, out))
     call = {
         "command": " ".join(["python -m wam.evaluate", *sys.argv[1:]]),
         "protocols": protocols, "batches": ecfg.batches, "episodes": ecfg.episodes,
-        "git_commit": git_commit(), "machine": machine(),
+        "git_commit": git_commit(), "machine": machine(), "cpu": cpu(),
         "wall_time_s": round(time.perf_counter() - t0, 2),
     }
     atomic_write_json(out / "meta.json", {**call, "calls": [*eval_calls(out), call]})
