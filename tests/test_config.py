@@ -306,7 +306,9 @@ def test_unknown_option_fails_in_hydra_without_traceback(cli: Cli, tmp_path: Pat
 
 def test_sweep_runs_all_and_rerun_skips_all(cli: Cli, tiny_args: tuple[str, ...],
                                             tmp_path: Path, compose_cfg) -> None:
-    args = ("-m", "obs=wl,w", "seed=0-1", f"runs_root={tmp_path}", *tiny_args)
+    # 4 episodes a run (2 PPO updates): what is checked is the sweep's bookkeeping, not training
+    args = ("-m", "obs=wl,w", "seed=0-1", f"runs_root={tmp_path}", *tiny_args,
+            "train.episodes=4", "train.final_eval_episodes=1")
     first = cli("run", *args, timeout=600)
     assert first.returncode == 0, first.stderr
     runs = {(obs, seed): run_dir_of(validate(compose_cfg(*args[3:], f"obs={obs}", f"seed={seed}")))
@@ -322,7 +324,7 @@ def test_sweep_runs_all_and_rerun_skips_all(cli: Cli, tiny_args: tuple[str, ...]
         assert overrides.startswith("# overrides: ") and f"obs={obs}" in overrides.split()
         summary_path = run / "summary.json"
         summary = json.loads(summary_path.read_text())
-        assert (summary["obs"], summary["seed"], summary["episodes"]) == (obs, seed, 32)
+        assert (summary["obs"], summary["seed"], summary["episodes"]) == (obs, seed, 4)
         stamps[run] = (summary_path.stat().st_mtime_ns, (run / "episodes.csv").read_bytes())
     assert first.stdout.count("done: ") == 4
 
