@@ -12,11 +12,18 @@ the scripted cradle's Γ_H on each still body placed higher or lower, per water 
 with the best hold a search finds there, ``wam.protocols.reach``) and
 ``calibration_holds.png`` (the scripted holds on the still bodies, one row per scenario, the
 linking in the captions).
+
+Opt-in (``--cradle-reach``, about 20 CPU-minutes more): ``cradle_reach``, whether any cradle
+exists on each body lying still in buoyant water at each height the waves sweep — the scripted
+cradle's physical Γ_H beside the best cradle a kinematic search finds
+(``wam.protocols.reach.cradle_reach``). With ``--merge`` only that key is computed and merged
+into the ``calibration.json`` already in ``--out``, every other key kept as it is.
 """
 
 from __future__ import annotations
 
 import io
+import json
 from pathlib import Path
 from typing import Any
 
@@ -26,12 +33,21 @@ from omegaconf import OmegaConf
 from wam.cli import CONF_DIR
 from wam.commands import ArgumentParser
 from wam.config import EnvConf
-from wam.envs.domain import Domain
 from wam.envs.holding import HoldingEnv
+from wam.envs.reward import RewardParams
 from wam.envs.scripted import scripted_policy
 from wam.files import atomic_write_bytes, atomic_write_json
 from wam.protocols.generalization import GRID_SEED, load_grid
-from wam.protocols.reach import grid_reach
+from wam.protocols.reach import (
+    CRADLE_MAXITER,
+    CRADLE_POPSIZE,
+    CRADLE_SPREAD,
+    MAX_PENETRATION,
+    SEARCH_SEED,
+    cradle_reach,
+    grid_reach,
+    height_env,
+)
 from wam.provenance import git_commit, machine
 from wam.sim.baxter import POSES
 from wam.sim.humanoid import PRESETS
@@ -105,13 +121,32 @@ def height_profile(scenario: str = "horizontal", water: str = "anchor") -> dict[
     for body in PRESETS:
         row = {}
         for dz in HEIGHT_OFFSETS:
-            env = HoldingEnv(scenario=scenario, body=body, motion="still", water=water,
-                             domain=Domain(name=f"dz{dz:+.2f}", dz=(dz, dz)))
+            env = height_env(body, dz, scenario, water)
             row[f"{dz:+.2f}"] = float(episode(env, "scripted", 0,
                                               np.random.default_rng(0))["linking"])
             env.close()
         out[body] = row
     return out
+
+
+CRADLE_WATER = "buoyant"
+"""The water of the cradle search: the shipped horizontal policy's
+(``sweeps/horizontal_buoyant_perceive_envs16.yaml``, ``env.water``)."""
+
+
+def default_cradle_reach(maxiter: int = CRADLE_MAXITER, popsize: int = CRADLE_POPSIZE,
+                         jobs: int = 1) -> dict[str, Any]:
+    """``wam.protocols.reach.cradle_reach`` on every body at every ``HEIGHT_OFFSETS`` in
+    ``CRADLE_WATER``, with the search's settings and the commit beside the table:
+    ``{body: {offset: {...}}, "water", "budget", "max_penetration", "linking_ref",
+    "git_commit"}``."""
+    table = cradle_reach(HEIGHT_OFFSETS, water=CRADLE_WATER, maxiter=maxiter, popsize=popsize,
+                         jobs=jobs)
+    return {**table, "water": CRADLE_WATER,
+            "budget": {"maxiter": maxiter, "popsize": popsize, "spread": CRADLE_SPREAD,
+                       "seed": SEARCH_SEED},
+            "max_penetration": MAX_PENETRATION,
+            "linking_ref": RewardParams.linking_ref, "git_commit": git_commit()}
 
 
 LIFT_HEIGHTS = (0.10, 0.15, 0.25)
@@ -176,6 +211,15 @@ def holds_figure() -> bytes:
     return buf.getvalue()
 
 
+def print_cradle_reach(table: dict[str, Any]) -> None:
+    """One line per body and height of ``default_cradle_reach``'s table."""
+    for body in PRESETS:
+        for offset, row in table.get(body, {}).items():
+            print(f"cradle reach {body:8s} dz {offset} scripted Γ_H {row['scripted']:.2f}, "
+                  f"best searched cradle {row['searched']:.2f} "
+                  f"(penetration {1000 * row['penetration']:.1f} mm)")
+
+
 def main(argv: list[str] | None = None) -> None:
     """CLI: write calibration.json and calibration_holds.png into ``--out``.
 
@@ -184,7 +228,26 @@ def main(argv: list[str] | None = None) -> None:
     """
     parser = ArgumentParser(prog="python -m wam.calibrate", description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("reports"))
+    parser.add_argument("--cradle-reach", action="store_true",
+                        help="also search for a cradle on each body at each height the waves "
+                             "sweep (key cradle_reach; about 20 CPU-minutes more)")
+    parser.add_argument("--merge", action="store_true",
+                        help="with --cradle-reach: compute only cradle_reach and merge it into "
+                             "the calibration.json already in --out, every other key kept")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="cradle searches at a time, one process each (default 1)")
     args = parser.parse_args(argv)
+    target = args.out / "calibration.json"
+    if args.merge and not args.cradle_reach:
+        parser.error("--merge adds only the opt-in tables; give --cradle-reach")
+    if args.merge and not target.is_file():
+        parser.error(f"--merge needs an existing {target}")
+    if args.merge:
+        calibration = json.loads(target.read_text())
+        calibration["cradle_reach"] = default_cradle_reach(jobs=args.jobs)
+        atomic_write_json(target, calibration)
+        print_cradle_reach(calibration["cradle_reach"])
+        return
     args.out.mkdir(parents=True, exist_ok=True)
     results = {scenario: calibrate(scenario=scenario) for scenario in SCENARIOS}
     water = {mode: {scenario: calibrate(scenario=scenario, water=mode) for scenario in SCENARIOS}
@@ -192,14 +255,12 @@ def main(argv: list[str] | None = None) -> None:
     heights = {mode: height_profile("horizontal", mode) for mode in WATER_MODES}
     lifts = cradle_lift_profile()
     reach = default_grid_reach()
-    atomic_write_json(args.out / "calibration.json", {"results": results["upright"],
-                                                      "horizontal": results["horizontal"],
-                                                      "water": water,
-                                                      "horizontal_height": heights,
-                                                      "cradle_lift": lifts,
-                                                      "grid_reach": reach,
-                                                      "git_commit": git_commit(),
-                                                      "machine": machine()})
+    calibration = {"results": results["upright"], "horizontal": results["horizontal"],
+                   "water": water, "horizontal_height": heights, "cradle_lift": lifts,
+                   "grid_reach": reach}
+    if args.cradle_reach:
+        calibration["cradle_reach"] = default_cradle_reach(jobs=args.jobs)
+    atomic_write_json(target, {**calibration, "git_commit": git_commit(), "machine": machine()})
     try:
         png = holds_figure()
     except Exception as err:  # no OpenGL: the numbers are still written
@@ -215,6 +276,8 @@ def main(argv: list[str] | None = None) -> None:
         if row["searched"] is not None:
             print(f"grid reach {name:14s} scripted Γ_U {row['scripted']:.2f}, best searched "
                   f"pose {row['searched']:.2f}")
+    if args.cradle_reach:
+        print_cradle_reach(calibration["cradle_reach"])
 
 
 if __name__ == "__main__":
