@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 import pytest
-from conftest import printed_run_dir
+from conftest import TinyRun, printed_run_dir, run_cli
 from omegaconf import OmegaConf
 
 if TYPE_CHECKING:
-    from conftest import Cli, TinyRun
+    from conftest import Cli
 
 EPISODE_FIELDS = ["episode", "timesteps", "reward_mean", "reward_sum", "final_linking", "success",
                   "wall_time", "offset_x", "offset_y", "phase", "dz", "yaw", "roll", "pitch",
@@ -157,11 +157,11 @@ def test_rerun_of_a_complete_run_skips_and_changes_nothing(cli: Cli, tiny_run: T
 @pytest.fixture(scope="module")
 def other_runs(train_run: Callable[..., TinyRun], tmp_path_factory: pytest.TempPathFactory,
                ) -> dict[str, TinyRun]:
-    """The tiny run again in another runs_root, again with its envs in subprocesses, and a
-    short run with seed 1 (two at a time)."""
+    """The tiny run again with its envs in subprocesses, and a short run with seed 1 (two at a
+    time). The tiny run trained again as it is, in another runs_root: ``killed_early``."""
     root = tmp_path_factory.mktemp("other_runs")
-    jobs = {"same": (root / "same",), "seed1": (root / "seed1", "seed=1", "train.episodes=4",
-                                                "train.final_eval_episodes=1"),
+    jobs = {"seed1": (root / "seed1", "seed=1", "train.episodes=4",
+                      "train.final_eval_episodes=1"),
             "subproc": (root / "subproc", "algo.vec_env=subproc")}
     with ThreadPoolExecutor(max_workers=2) as pool:
         futures = {k: pool.submit(train_run, *args) for k, args in jobs.items()}
@@ -181,9 +181,25 @@ def assert_same_results(a: TinyRun, b: TinyRun) -> None:
         s2["success_rate"], s2["final_linking_mean"])
 
 
+@pytest.fixture(scope="module")
+def killed_early(tiny_run: TinyRun, tmp_path_factory: pytest.TempPathFactory) -> TinyRun:
+    """The tiny run copied to another runs_root as if killed before its first checkpoint (logs,
+    no checkpoint, no final model), then rerun: a second process trains the tiny run's config
+    from scratch (the same seed, in another folder)."""
+    root = tmp_path_factory.mktemp("killed_early")
+    run_dir, args = copied_run(tiny_run, root)
+    for name in ("summary.json", "final_model.zip"):
+        (run_dir / name).unlink()
+    shutil.rmtree(run_dir / "checkpoints")
+    proc = run_cli("run", *args)
+    assert proc.returncode == 0, proc.stderr
+    return TinyRun(root / "runs", run_dir, tuple(args), proc.stdout, proc.stderr)
+
+
 def test_same_seed_gives_identical_logs_and_summary(tiny_run: TinyRun,
-                                                   other_runs: dict[str, TinyRun]) -> None:
-    assert_same_results(tiny_run, other_runs["same"])
+                                                   killed_early: TinyRun) -> None:
+    assert killed_early.runs_root != tiny_run.runs_root
+    assert_same_results(tiny_run, killed_early)
 
 
 def test_env_layout_changes_no_number_and_not_the_identity(
@@ -408,14 +424,36 @@ def test_config_yaml_names_identity_and_overrides(tiny_run: TinyRun) -> None:
     assert "train.episodes=32" in text.split("# differs from the defaults:")[1].split("\n\n")[0]
 
 
-def test_experiment_with_a_path_separator_is_refused(cli: Cli, tmp_path: Path) -> None:
+BAD_EXPERIMENTS = ("../../x", "a/b", "..", ".hidden")
+
+
+@pytest.mark.parametrize("bad", [BAD_EXPERIMENTS[0], *(pytest.param(b, marks=pytest.mark.slow)
+                                                       for b in BAD_EXPERIMENTS[1:])])
+def test_experiment_with_a_path_separator_is_refused(cli: Cli, tmp_path: Path, bad: str) -> None:
+    """A fresh interpreter each (seconds): the default suite keeps one, and
+    ``test_experiment_with_a_path_separator_is_refused_in_the_precheck`` has every case."""
     runs_root = tmp_path / "runs"
-    for bad in ("../../x", "a/b", "..", ".hidden"):
-        proc = cli("run", f"runs_root={runs_root}", f"experiment={bad}", "train=smoke")
-        assert proc.returncode == 2, proc.stderr
-        assert proc.stderr.count("\n") == 1 and proc.stderr.startswith(f"error: experiment='{bad}'")
-        assert "no path separators" in proc.stderr
+    proc = cli("run", f"runs_root={runs_root}", f"experiment={bad}", "train=smoke")
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and proc.stderr.startswith(f"error: experiment='{bad}'")
+    assert "no path separators" in proc.stderr
     assert not runs_root.exists() and sorted(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("bad", BAD_EXPERIMENTS)
+def test_experiment_with_a_path_separator_is_refused_in_the_precheck(bad: str) -> None:
+    """The same cases in-process: ``wam.run``'s precheck gives the one line the command prints
+    after ``error: `` (and exits 2 on)."""
+    from wam.cli import CommandLineError, precheck
+    from wam.config import Config, register_configs, validate
+
+    register_configs()
+    with pytest.raises(CommandLineError) as info:
+        precheck([f"runs_root={Path('/nonexistent')}", f"experiment={bad}", "train=smoke"],
+                 "config", Config, validate)
+    message = str(info.value)
+    assert "\n" not in message and message.startswith(f"experiment='{bad}'")
+    assert "no path separators" in message
 
 
 def test_second_process_on_a_locked_run_exits_with_one_line(cli: Cli, tiny_run: TinyRun,
@@ -435,16 +473,11 @@ def test_second_process_on_a_locked_run_exits_with_one_line(cli: Cli, tiny_run: 
         k: v for k, v in before.items() if k != ".lock"}
 
 
-def test_kill_before_the_first_checkpoint_reruns_clean(cli: Cli, tiny_run: TinyRun,
-                                                       tmp_path: Path) -> None:
+def test_kill_before_the_first_checkpoint_reruns_clean(tiny_run: TinyRun,
+                                                       killed_early: TinyRun) -> None:
     """A run with logs but no checkpoint (killed early) starts over: no duplicate CSV rows."""
-    run_dir, args = copied_run(tiny_run, tmp_path)
-    for name in ("summary.json", "final_model.zip"):
-        (run_dir / name).unlink()
-    shutil.rmtree(run_dir / "checkpoints")
-    proc = cli("run", *args)
-    assert proc.returncode == 0, proc.stderr
-    assert "resuming" not in proc.stdout
+    run_dir = killed_early.run_dir
+    assert "resuming" not in killed_early.stdout
     episodes = pd.read_csv(run_dir / "episodes.csv")["episode"].tolist()
     assert episodes == list(range(1, 33))
     evals = pd.read_csv(run_dir / "online_eval.csv")["episode"].tolist()
