@@ -30,9 +30,14 @@ def test_every_benchmark_is_found() -> None:
     assert {p.stem for p in BENCHMARKS} >= {"bench_env", "bench_policy", "bench_topology"}
 
 
+SMALLER = {"bench_chain": {"runs": 1}}
+"""More arguments of ``run`` for the check: the chain's benchmark trains one run per layout
+(still through ``run_stages`` with one and two slots), not two, which halves its trainings."""
+
+
 @pytest.mark.parametrize("path", BENCHMARKS, ids=[p.stem for p in BENCHMARKS])
 def test_benchmark_runs_one_iteration(path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     module = load(path)
-    module.run(iterations=1)
+    module.run(iterations=1, **SMALLER.get(path.stem, {}))
     out = capsys.readouterr().out
     assert len(out.splitlines()) >= 3, out
