@@ -13,7 +13,7 @@ with the best hold a search finds there, ``wam.protocols.reach``) and
 ``calibration_holds.png`` (the scripted holds on the still bodies, one row per scenario, the
 linking in the captions).
 
-Opt-in (``--cradle-reach``, about 20 CPU-minutes more): ``cradle_reach``, whether any cradle
+Opt-in (``--cradle-reach``, about 10 CPU-minutes more): ``cradle_reach``, whether any cradle
 exists on each body lying still in buoyant water at each height the waves sweep — the scripted
 cradle's physical Γ_H beside the best cradle a kinematic search finds
 (``wam.protocols.reach.cradle_reach``). With ``--merge`` only that key is computed and merged
@@ -230,7 +230,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=Path("reports"))
     parser.add_argument("--cradle-reach", action="store_true",
                         help="also search for a cradle on each body at each height the waves "
-                             "sweep (key cradle_reach; about 20 CPU-minutes more)")
+                             "sweep (key cradle_reach; about 10 CPU-minutes more)")
     parser.add_argument("--merge", action="store_true",
                         help="with --cradle-reach: compute only cradle_reach and merge it into "
                              "the calibration.json already in --out, every other key kept")

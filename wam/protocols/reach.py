@@ -173,14 +173,16 @@ def best_hold(env: HoldingEnv, maxiter: int = MAXITER, popsize: int = POPSIZE,
     return Reach(linking, depth, tuple(float(v) for v in pose(result.x)))
 
 
-CRADLE_MAXITER = 200
+CRADLE_MAXITER = 120
 """Generations of the cradle search (``best_cradle``). On the stout body 4 cm high its best
-objective is 1.68 at 200 generations and 1.70 at 300; a first population spread 0.8 rad, and
-a Latin hypercube over the joint ranges with 280 poses a generation, end at 1.67 and 1.72 after
-300 (docs/horizontal.md)."""
+objective is 1.60 after 100 generations, 1.65 after 125, 1.68 after 200 and 1.70 after 300; a
+first population spread 0.8 rad, and a Latin hypercube over the joint ranges with 280 poses a
+generation, end at 1.67 and 1.72 after 300 (docs/horizontal.md). 120 keeps the table of 27
+searches at about 9 CPU-minutes; its Γ_H are lower bounds of the best cradle, within about
+0.05 of it."""
 CRADLE_POPSIZE = 10
-"""Its population per dimension: 10 × 14 = 140 poses a generation (about 30 CPU-seconds a
-search here)."""
+"""Its population per dimension: 10 × 14 = 140 poses a generation (about 20 CPU-seconds a
+search of 120 generations here)."""
 CRADLE_SPREAD = 0.3
 """Standard deviation (rad) of the cradle search's first population around the scripted
 cradle (``best_hold``'s ``spread``): a Latin hypercube over the whole joint ranges takes 300
