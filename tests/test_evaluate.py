@@ -79,18 +79,28 @@ def test_noise_csv(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
 
 
 def test_holds_json_and_pictures(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
+    """Examples by the rule: per condition the first drawn episode (a random placement), the
+    worst held and the first failed of the drawn ones, each with its reason and image."""
     out, proc = evaluated
     holds = json.loads((out / "holds.json").read_text())
-    if not holds and "could not render" in proc.stderr:
-        pytest.skip("no OpenGL here: the holds are not rendered")
-    assert list(holds) == CONDITIONS
-    for condition, hold in holds.items():
-        assert hold["image"] == f"holds/{condition}.png"
-        assert np.isfinite(hold["linking"])
-        png = (out / hold["image"]).read_bytes()
-        assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 1000
-    assert sorted(p.name for p in (out / "holds").iterdir()) == sorted(
-        f"{c}.png" for c in CONDITIONS)
+    assert "20 deterministic episodes (seeds 4000000–4000019)" in holds["rule"]
+    assert list(holds["conditions"]) == CONDITIONS
+    assert holds["matrices"]["condition"] == "standard"
+    for condition, entry in holds["conditions"].items():
+        assert entry["drawn"] == 20 and entry["held"] + entry["failed"] == 20
+        examples = entry["examples"]
+        assert examples[0]["kind"] == "random" and examples[0]["seed"] == 4_000_000
+        assert examples[0]["why"].startswith("random placement, seed 4000000: Γ ")
+        assert ("failed" in {e["kind"] for e in examples}
+                or any("also the failed" in e["why"] for e in examples)) == (entry["failed"] > 0)
+        for example in examples:
+            assert np.isfinite(example["linking"]) and len(example["offset"]) == 2
+            if "image" not in example and "could not render" in proc.stderr:
+                continue
+            assert example["image"] == (f"holds/{condition}.png" if example["kind"] == "random"
+                                        else f"holds/{condition}-{example['kind']}.png")
+            png = (out / example["image"]).read_bytes()
+            assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 1000
 
 
 def test_matrices_npz(evaluated: tuple[Path, subprocess.CompletedProcess]) -> None:
@@ -202,11 +212,13 @@ def test_no_run_dir_fails_with_one_line(cli: Cli) -> None:
     check_one_line_error(cli("evaluate"), "run_dir=None")
 
 
-def test_quoted_run_dir_as_documented(cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
-    """A path containing '=' (``seed=0``) is passed quoted, as README and conf document."""
-    run_dir = copy_run(tiny_run.run_dir, tmp_path / RUN_REL)
-    proc = cli("evaluate", f"run_dir='{run_dir}'", "protocols=[success]", "batches=1",
-               "episodes=1", "n_envs=1")
+def test_quoted_run_dir_as_documented(evaluated: tuple[Path, subprocess.CompletedProcess],
+                                      ) -> None:
+    """A path containing '=' (``seed=0``) is passed quoted, as README and conf document (the
+    module's full evaluation is such a call)."""
+    out, proc = evaluated
+    run_dir = out.parent
+    assert run_dir.name == "seed=0" and f"run_dir='{run_dir}'" in proc.args
     assert proc.returncode == 0, proc.stderr
     assert (run_dir / "eval" / "success.csv").exists()
 
