@@ -90,13 +90,17 @@ def test_episode_video_samples_substeps_at_the_frame_rate(tmp_path: Path) -> Non
     assert (tmp_path / "ep.gif").is_file()
 
 
-def test_video_protocol_writes_one_video_per_condition(tmp_path: Path) -> None:
+def test_video_protocol_records_the_pictures_examples(tmp_path: Path) -> None:
+    """The pictures' rule: the first condition's examples, the others' random placement."""
     cfg = load_run_config(SHIPPED / "config.yaml")
-    videos = video_protocol(cfg, ConstantPolicy(-0.3), {"slim": {"body": "slim", "max_steps": 1}},
-                            tmp_path, seed=7)
-    assert list(videos) == ["slim"]
+    conditions = {c: {"body": c, "max_steps": 1} for c in ("slim", "stout")}
+    record = video_protocol(cfg, ConstantPolicy(-0.3), conditions, tmp_path, seed=7, episodes=2)
+    assert "2 deterministic episodes (seeds 7–8)" in record["rule"]
+    videos = record["videos"]
+    assert [n for n in videos if not n.startswith("slim")] == ["stout"]
     entry = videos["slim"]
     assert entry["mp4"] == "videos/slim.mp4" and entry["gif"] == "videos/slim.gif"
+    assert entry["why"].startswith("slim, random placement, seed 7: Γ ")
     assert count_frames(tmp_path / entry["mp4"]) == entry["frames"] > 1
     assert entry["final_linking"] == entry["linking"]
 
@@ -109,8 +113,9 @@ def test_evaluate_video_protocol_cli(cli: Any, tmp_path: Path) -> None:
         shutil.copy(SHIPPED / name, run / name)
     proc = cli("evaluate", f"run_dir='{run}'", "protocols=[video]", timeout=600)
     assert proc.returncode == 0, proc.stderr
-    videos = json.loads((run / "eval" / "videos.json").read_text())
-    assert sorted(videos) == ["floating", "slim", "standard", "stout"]
+    videos = json.loads((run / "eval" / "videos.json").read_text())["videos"]
+    assert {"floating", "slim", "standard", "stout"} <= set(videos)
+    assert all(n in {"floating", "slim", "stout"} or n.startswith("standard") for n in videos)
     for entry in videos.values():
         assert count_frames(run / "eval" / entry["mp4"]) == entry["frames"]
         assert (run / "eval" / entry["gif"]).is_file()

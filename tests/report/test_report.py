@@ -575,7 +575,7 @@ def test_figures(collection, paper) -> None:
 
     fig = fig7_holds(load_holds(ev), ev)
     _check_axes(fig, legend=False)
-    assert [ax.get_xlabel().split(",")[0] for ax in fig.axes] == list(HOLDS)
+    assert [ax.get_xlabel().split("\n")[0] for ax in fig.axes] == list(HOLDS)
     assert "1.93" in fig.axes[0].get_xlabel()
 
 

@@ -113,7 +113,10 @@ def test_horizontal_online_curves_and_holds(tmp_path: Path) -> None:
     (floating / "eval" / "holds.json").write_text(json.dumps({"horizontal": {"linking": 1.6}}))
     # the shipped one's, whichever water it trained in
     holds = water.horizontal_holds(collect(tmp_path, domain=None))
-    assert holds is not None and holds == ({"horizontal": {"linking": 1.6}}, floating / "eval")
+    assert holds is not None and holds[1] == floating / "eval"
+    assert holds[0]["rule"] is None  # a file from before the rule: read as centre-placed
+    assert holds[0]["conditions"]["horizontal"]["examples"] == [
+        {"linking": 1.6, "why": "centre-placed: Γ 1.60"}]
     lines = "\n".join(water.markdown_lines({"cradle": [{}]}))
     assert "fig_horizontal" not in lines  # the horizontal figures are the horizontal page's
 

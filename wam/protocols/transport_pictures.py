@@ -1,20 +1,26 @@
-"""Pictures of a transport: rendered frames of an episode and the displacement plot.
+"""Pictures of a transport: rendered frames of chosen episodes and the displacement plot.
 
 ``FrameGrabber`` renders the scene from a fixed side camera at ``FRAME_TIMES`` after the
-release (a callback of ``wam.sim.transport_moves``' moves); ``stitch_frames`` puts them side by
-side in one PNG; ``plot_traces`` plots robot and humanoid displacement over time, first
-episode per body. Used by ``wam.protocols.transport_protocol``.
+release (a callback of ``wam.sim.transport_moves``' moves). Which episodes are drawn is a
+stated rule (``STRIP_RULE``, ``choose_strips``): the first held and the first not-held
+transported episode of the protocol's episode list; ``write_strips`` puts each one's frames in
+a row of one PNG (``<stem>_frames.png``) and records the rule and the choice beside it
+(``<stem>_frames.json``, which the report's caption is made from). ``plot_traces`` plots robot
+and humanoid displacement over time, first episode per body. Used by
+``wam.protocols.transport_protocol``.
 """
 
 from __future__ import annotations
 
 import io
+import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from wam.files import atomic_write_bytes
+from wam.files import atomic_write_bytes, atomic_write_json
 from wam.sim.transport_moves import TransportTrace
 from wam.sim.transport_scene import TransportScene
 
@@ -22,6 +28,50 @@ FRAME_TIMES = {"drag": (0.0, 1.0, 1.5, 2.0, 3.0, 4.0), "lift": (0.0, 0.5, 1.5, 2
                "cradle": (0.0, 0.5, 1.5, 2.0, 2.5, 3.5)}
 """Seconds after the release at which frames are rendered (the lifts start 0.5 s after it)."""
 FRAME_SIZE = (360, 480)
+STRIP_RULE = ("the first held and the first not-held episode of the transport protocol's episode "
+              "list (bodies in order, then episodes; holds that were transported)")
+KINDS = ("held", "not held")
+Frames = list[tuple[float, np.ndarray]]
+"""Rendered frames of one transport: (seconds after the release, image)."""
+
+
+def transported(row: Mapping[str, Any]) -> bool:
+    """Whether a ``transport.csv`` row's hold was transported (an unstable one was not)."""
+    value = row.get("robot_displacement")
+    return value is not None and not (isinstance(value, float) and math.isnan(value))
+
+
+def choose_strips(rows: Sequence[Mapping[str, Any]]) -> dict[str, Mapping[str, Any]]:
+    """``STRIP_RULE``: ``{"held": row, "not held": row}`` of the transported ``rows`` (in
+    the protocol's order), a kind missing when no episode is of it."""
+    out: dict[str, Mapping[str, Any]] = {}
+    for row in rows:
+        if transported(row):
+            out.setdefault(KINDS[0] if int(row["held"]) else KINDS[1], row)
+    return {kind: out[kind] for kind in KINDS if kind in out}
+
+
+def strip_why(kind: str, row: Mapping[str, Any], rows: Sequence[Mapping[str, Any]]) -> str:
+    """The caption of a strip: which of the list it is and what it did."""
+    n = sum(transported(r) for r in rows)
+    count = sum(transported(r) and bool(int(r["held"])) == (kind == KINDS[0]) for r in rows)
+    return (f"first {kind} ({count} of {n} {kind}): {row['body']} body, episode "
+            f"{int(row['episode'])}, Γ {float(row['final_linking']):.2f}")
+
+
+class StripPicker:
+    """Keeps the frames of the first held and the first not-held episode offered."""
+
+    def __init__(self) -> None:
+        self.strips: dict[str, tuple[dict[str, Any], Frames]] = {}
+
+    def wants(self) -> bool:
+        """Whether a kind is still missing (so the next episode is worth rendering)."""
+        return len(self.strips) < len(KINDS)
+
+    def offer(self, row: dict[str, Any], frames: Frames) -> None:
+        if frames and transported(row):
+            self.strips.setdefault(KINDS[0] if row["held"] else KINDS[1], (row, frames))
 
 
 class FrameGrabber:
@@ -84,19 +134,41 @@ def plot_traces(traces: dict[str, TransportTrace], task: str, path: Path) -> Non
     plt.close(fig)
 
 
-def stitch_frames(frames: list[tuple[float, np.ndarray]], title: str, path: Path) -> None:
-    """The rendered frames side by side, each labelled with its time, in one PNG."""
+def stitch_frames(strips: Sequence[tuple[str, Frames]], title: str, path: Path) -> None:
+    """Each strip's frames side by side in a row headed by its label, in one PNG."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(frames), figsize=(3.2 * len(frames), 2.8))
-    for ax, (t, image) in zip(np.atleast_1d(axes), frames, strict=True):
-        ax.imshow(image)
-        ax.set_title(f"t = {t:.1f} s", fontsize=9)
-        ax.axis("off")
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
+    cols = max(len(frames) for _, frames in strips)
+    fig = plt.figure(figsize=(3.2 * cols, 2.6 * len(strips)), layout="constrained")
+    for r, (sub, (label, frames)) in enumerate(zip(fig.subfigures(len(strips), 1, squeeze=False)
+                                                   [:, 0], strips, strict=True)):
+        axes = np.atleast_1d(sub.subplots(1, cols))
+        for c, ax in enumerate(axes):
+            ax.axis("off")
+            if c < len(frames):
+                t, image = frames[c]
+                ax.imshow(image)
+                ax.set_title(f"t = {t:.1f} s", fontsize=9)
+        sub.suptitle(f"{title}: {label}" if r == 0 else label, fontsize=9)
     atomic_write_bytes(path, _png_bytes(fig))
     plt.close(fig)
+
+
+def write_strips(strips: Mapping[str, tuple[Mapping[str, Any], Frames]],
+                 rows: Sequence[Mapping[str, Any]], title: str, path: Path) -> None:
+    """``path`` (``<stem>_frames.png``): the chosen episodes' frames, held first; beside it
+    ``<stem>_frames.json``: the rule and, per strip, its kind, caption and episode."""
+    chosen = [(kind, *strips[kind]) for kind in KINDS if kind in strips]
+    if not chosen:
+        return
+    whys = [strip_why(kind, row, rows) for kind, row, _ in chosen]
+    stitch_frames([(why, frames) for why, (_, _, frames) in zip(whys, chosen, strict=True)],
+                  title, path)
+    record = {"rule": STRIP_RULE, "title": title, "strips": [
+        {"kind": kind, "why": why, "body": str(row["body"]), "episode": int(row["episode"]),
+         "final_linking": float(row["final_linking"]), "held": int(row["held"])}
+        for why, (kind, row, _) in zip(whys, chosen, strict=True)]}
+    atomic_write_json(path.with_suffix(".json"), record)

@@ -9,17 +9,19 @@ motion, controller and placement, so the hold is the one the policy was trained 
 
 ``transport_run`` writes ``<run_dir>/eval/transport.csv`` (columns ``CSV_COLUMNS``; rows of
 other tasks and of lifts at other self-supports are kept), the displacement plot
-``eval/<stem>.png`` and the first episode's frames ``eval/<stem>_frames.png``
-(``wam.config.output_stem``;
-drawn by ``wam.protocols.transport_pictures``).
+``eval/<stem>.png`` and the frames of the first held and the first not-held episode
+``eval/<stem>_frames.png`` with their record ``<stem>_frames.json`` (``wam.config.output_stem``;
+the rule and the drawing are ``wam.protocols.transport_pictures``'). ``render_strips`` draws
+them again for a run already transported, simulating only the chosen episodes.
 The command line is ``python -m wam.transport`` (``wam/transport.py``); the scene and its
 physics are ``wam.sim.transport_scene``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -28,7 +30,14 @@ import pandas as pd
 
 from wam.config.evaluation import TransportSettings
 from wam.files import atomic_write_text
-from wam.protocols.transport_pictures import FRAME_TIMES, FrameGrabber, plot_traces, stitch_frames
+from wam.protocols.transport_pictures import (
+    FRAME_TIMES,
+    FrameGrabber,
+    StripPicker,
+    choose_strips,
+    plot_traces,
+    write_strips,
+)
 from wam.sim.humanoid import PRESETS
 from wam.sim.motion import MotionParams
 from wam.sim.transport_moves import (
@@ -98,8 +107,9 @@ def carry(scene: TransportScene, settings: TransportSettings,
 
 
 def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: TransportSettings, *,
-             grab_frames: bool = False, video: Path | None = None
-             ) -> tuple[list[dict[str, Any]], TransportTrace | None, list]:
+             picker: StripPicker | None = None, video: Path | None = None,
+             only: Collection[int] | None = None
+             ) -> tuple[list[dict[str, Any]], TransportTrace | None]:
     """Hold and transport ``settings.episodes`` times with one body.
 
     Episode ``k`` of a body has a fixed seed (by preset, not by position in the list), as in
@@ -110,13 +120,14 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
         model: the run's policy.
         body: a preset name of ``PRESETS``.
         settings: task, episodes and release settings.
-        grab_frames: render frames of the first episode's transport.
+        picker: renders each episode's transport while it ``wants`` one and is ``offer``ed it.
         video: record the first episode (hold and transport) as ``<video>.mp4`` and ``.gif``.
+        only: the episodes to run (default: all ``settings.episodes``); each is the same
+            whichever others run, its seed being fixed.
 
     Returns:
-        The CSV rows (``CSV_COLUMNS``), the first transported episode's trace (None if every
-        hold was unstable) and the first episode's rendered frames (empty unless
-        ``grab_frames``).
+        The CSV rows (``CSV_COLUMNS``) and the first transported episode's trace (None if every
+        hold was unstable).
     """
     from wam.agents.factory import env_kwargs
     from wam.envs.domain import Domain
@@ -130,8 +141,11 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
         task, settings.lift_gravcomp, settings.lift_self_support))
     scene = env.scene
     assert isinstance(scene, TransportScene)
-    rows, first_trace, frames = [], None, []
+    rows: list[dict[str, Any]] = []
+    first_trace = None
     for k in range(settings.episodes):
+        if only is not None and k not in only:
+            continue
         seed = TRANSPORT_SEED + 1000 * list(PRESETS).index(body) + k
         recorder = None
         if video is not None and k == 0:
@@ -153,11 +167,12 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
                 recorder.finish(video)
             continue
         grabber = None
-        if grab_frames and k == 0:
+        if picker is not None and picker.wants():
             try:
                 grabber = FrameGrabber(scene, FRAME_TIMES[task], task)
             except Exception as err:  # no OpenGL on this machine: keep the numbers
                 print(f"warning: cannot render frames: {err}", file=sys.stderr)
+                picker = None
         if recorder is not None:
             recorder.start_phase(task)
             with recorder.recording():
@@ -166,9 +181,6 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
                 recorder.finish(video)
         else:
             trace, result = carry(scene, settings, grabber)
-        if grabber is not None:
-            frames = grabber.frames
-            grabber.close()
         if first_trace is None:
             first_trace = trace
         arm_share, torque_share = arm_load(scene) if task == "cradle" else (np.nan, np.nan)
@@ -176,8 +188,11 @@ def run_body(cfg: DictConfig, model: RecurrentPPO, body: str, settings: Transpor
                    humanoid_displacement=result.humanoid_displacement, ratio=result.ratio,
                    held=int(result.held), arm_share=arm_share, torque_share=torque_share)
         rows.append(row)
+        if grabber is not None and picker is not None:
+            picker.offer(row, grabber.frames)
+            grabber.close()
     env.close()
-    return rows, first_trace, frames
+    return rows, first_trace
 
 
 def summarize(frame: pd.DataFrame) -> list[str]:
@@ -250,6 +265,50 @@ def write_csv(path: Path, frame: pd.DataFrame, run_water: str = "anchor") -> Non
     atomic_write_text(path, frame.to_csv(index=False))
 
 
+def strip_title(settings: TransportSettings) -> str:
+    """The frames' title: the task (and a lift's self-support)."""
+    load = (f", self-support {settings.lift_self_support:.0%}" if settings.task == "lift"
+            else "")
+    return f"{settings.task}{load}"
+
+
+def render_strips(run_dir: Path) -> list[str]:
+    """Draw the frames of a run already transported again by the rule, for every task, water
+    and self-support of its ``eval/transport.csv``, simulating only the chosen episodes
+    (``choose_strips``); ``transport.csv`` is not written. The episodes are deterministic by
+    seed; how far a re-simulated one's Γ is from its row is reported, and whether it ended
+    held otherwise (the captions are the re-simulated episode's).
+
+    Returns:
+        One line per strip: the file and what it shows (or the mismatch).
+    """
+    from wam.agents.storage import load_run_policy
+
+    cfg, model = load_run_policy(run_dir)
+    out = run_dir / "eval"
+    frame = fill_water(pd.read_csv(out / "transport.csv"), str(cfg.env.water))
+    lines = []
+    for (task, water, support), group in frame.groupby(
+            [frame["task"], frame["water"], frame["self_support"].fillna(-1.0)], sort=False):
+        settings = TransportSettings(
+            task=str(task), episodes=int(group["episode"].max()) + 1,
+            water=None if water == str(cfg.env.water) else str(water))
+        if task == "lift":
+            settings = dataclasses.replace(settings, lift_self_support=float(support))
+        rows = group.to_dict("records")
+        picker = StripPicker()
+        for kind, row in choose_strips(rows).items():
+            again = run_body(cfg, model, str(row["body"]), settings, picker=picker,
+                             only={int(row["episode"])})[0][0]
+            drift = float(again["final_linking"]) - float(row["final_linking"])
+            lines.append(f"{settings.stem} {kind}: {row['body']} episode {row['episode']}, Γ "
+                         f"{drift:+.1e} from its row" + ("" if int(again["held"]) == int(
+                             row["held"]) else f", MISMATCH: held {again['held']} now"))
+        write_strips(picker.strips, rows, strip_title(settings),
+                     out / f"{settings.stem}_frames.png")
+    return lines
+
+
 def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
                   frames: bool = True, video: bool = False) -> pd.DataFrame:
     """Hold and transport with every body; write the outputs into ``<run_dir>/eval``.
@@ -258,7 +317,8 @@ def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
         run_dir: a trained run (``config.yaml``, ``final_model.zip``).
         settings: the task and its settings.
         bodies: preset names, in order.
-        frames: render the first body's first episode into ``eval/<stem>_frames.png``.
+        frames: render the first held and the first not-held episode into
+            ``eval/<stem>_frames.png`` (``transport_pictures.STRIP_RULE``).
         video: record the first body's first episode into ``eval/videos/<stem>.mp4``.
 
     Returns:
@@ -281,19 +341,15 @@ def transport_run(run_dir: Path, settings: TransportSettings, bodies: list[str],
     rows: list[dict[str, Any]] = []
     traces: dict[str, TransportTrace] = {}
     stem = settings.stem
+    picker = StripPicker() if frames else None
     for i, body in enumerate(bodies):
-        body_rows, trace, body_frames = run_body(
-            cfg, model, body, settings, grab_frames=frames and i == 0,
-            video=out / "videos" / stem if video and i == 0 else None)
+        body_rows, trace = run_body(cfg, model, body, settings, picker=picker,
+                                    video=out / "videos" / stem if video and i == 0 else None)
         rows += body_rows
         if trace is not None:
             traces[body] = trace
-        if body_frames:
-            held = "held" if body_rows[0]["held"] else "not held"
-            load = f", self-support {settings.lift_self_support:.0%}" if task == "lift" else ""
-            stitch_frames(body_frames, f"{task}, {body}, episode 0 (Γ_U = "
-                          f"{body_rows[0]['final_linking']:.2f}, {held}{load})",
-                          out / f"{stem}_frames.png")
+    if picker is not None:
+        write_strips(picker.strips, rows, strip_title(settings), out / f"{stem}_frames.png")
     frame = pd.DataFrame(rows, columns=list(CSV_COLUMNS))
     write_csv(out / "transport.csv", frame, str(cfg.env.water))
     if traces:

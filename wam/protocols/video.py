@@ -8,8 +8,8 @@ environment computes it, here at the sampled instant) and the policy step, drawn
 matplotlib's FreeType binding (no new dependency). Recording reads the simulation and never
 writes to it, so an episode's numbers are the same with and without a video.
 
-``python -m wam.evaluate "run_dir=..." "protocols=[video]"`` writes ``eval/videos/<condition>``
-``.mp4`` and ``.gif`` (the pictures' conditions and seed) and ``eval/videos.json``;
+``python -m wam.evaluate "run_dir=..." "protocols=[video]"`` writes ``eval/videos/<name>``
+``.mp4`` and ``.gif`` (episodes chosen by the pictures' rule) and ``eval/videos.json``;
 ``python -m wam.transport ... video=true`` records the first episode's hold and transport.
 MP4 needs the ``video`` extra (imageio + imageio-ffmpeg, which ships its own ffmpeg); rendering
 needs OpenGL offscreen (``MUJOCO_GL=egl``).
@@ -37,6 +37,8 @@ HOLD_END = 1.0
 GIF_EVERY = 2
 """The GIF keeps every ``GIF_EVERY``-th frame (half the frame rate: smaller files)."""
 GIF_COLORS = 32
+RECORDED = "; recorded: every condition's first random placement and the first condition's others"
+"""What of the pictures' examples the video protocol records (``videos.json``'s rule)."""
 
 
 @dataclass(frozen=True)
@@ -244,30 +246,38 @@ def count_frames(path: Path) -> int:
 
 
 def video_protocol(cfg: Any, model: Any, conditions: Mapping[str, dict], out: Path,
-                   seed: int, options: dict | None = None) -> dict[str, Any]:
-    """One recorded deterministic episode per condition: ``out/videos/<condition>.mp4`` and
-    ``.gif``; returns the ``videos.json`` content (files relative to ``out``, frames, Γ).
+                   seed: int | None = None, episodes: int | None = None) -> dict[str, Any]:
+    """Recorded deterministic episodes chosen by the pictures' rule (``wam.protocols.pictures``
+    ``examples``): every condition's first random placement (``out/videos/<condition>.mp4``
+    and ``.gif``) and the first condition's other examples, its worst held and a failed one
+    (``<condition>-<kind>``); returns the ``videos.json`` content: ``rule`` and ``videos``,
+    per video its files (relative to ``out``), frames, Γ and ``why``.
 
     Args:
         cfg: the run's validated config.
         model: the policy (anything with ``RecurrentPPO.predict``'s call).
         conditions: condition name → ``HoldingEnv`` overrides (as ``wam.evaluate``'s).
         out: the run's ``eval/`` folder.
-        seed: the episodes' reset seed.
-        options: reset options (e.g. ``{"offset": [0, 0]}``, the placement's centre).
+        seed: the first drawn episode's reset seed (``PICTURE_SEED``).
+        episodes: episodes drawn per condition (``pictures.EPISODES``).
     """
-    from wam.agents.factory import env_kwargs
-    from wam.envs.domain import Domain
     from wam.envs.holding import HoldingEnv
+    from wam.protocols.common import PICTURE_SEED, env_kwargs
+    from wam.protocols.pictures import EPISODES, examples, image_name, rule
 
+    seed = PICTURE_SEED if seed is None else seed
+    n = EPISODES if episodes is None else episodes
     videos: dict[str, Any] = {}
-    for condition, overrides in conditions.items():
-        env = HoldingEnv(**env_kwargs(cfg, **{"domain": Domain(), **overrides}))
-        video = EpisodeVideo(env, f"{cfg.scenario.name}, {condition}")
-        _, _, _, info = video.run_episode(model, seed, options)
-        written = video.finish(out / "videos" / condition)
-        videos[condition] = {**written, "mp4": f"videos/{written['mp4']}",
-                             "gif": f"videos/{written['gif']}",
-                             "linking": float(info["linking"])}
+    for i, (condition, (_, picks)) in enumerate(examples(cfg, model, conditions, n,
+                                                         seed).items()):
+        env = HoldingEnv(**env_kwargs(cfg, **conditions[condition]))
+        for example in picks if i == 0 else picks[:1]:
+            name = image_name(condition, example)
+            video = EpisodeVideo(env, f"{cfg.scenario.name}, {condition}")
+            _, _, _, info = video.run_episode(model, example.episode.seed)
+            written = video.finish(out / "videos" / name)
+            videos[name] = {**written, "mp4": f"videos/{written['mp4']}",
+                            "gif": f"videos/{written['gif']}", "linking": float(info["linking"]),
+                            "why": f"{condition}, {example.why}"}
         env.close()
-    return videos
+    return {"rule": rule(n, seed=seed) + RECORDED, "videos": videos}

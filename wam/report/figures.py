@@ -7,6 +7,7 @@ plotted numbers are those of results.json.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
@@ -177,27 +178,37 @@ def fig4_heatmaps(matrices: Mapping[str, np.ndarray]) -> Figure:
     return fig
 
 
-def fig7_holds(holds_json: Mapping[str, Mapping], eval_dir: str | Path,
-               gamma: str = GAMMA) -> Figure:
-    """Fig. 7: rendered final holds per condition, captioned with the achieved Γ (``gamma``:
-    its symbol, Γ_U upright, Γ_H horizontal)."""
-    if not holds_json:
+def fig7_holds(holds: Mapping[str, Any], eval_dir: str | Path, gamma: str = GAMMA) -> Figure:
+    """Fig. 7: rendered final holds, one column per condition, one row per example
+    (``page.load_holds``), each labelled with why it was chosen and its Γ (``gamma``: Γ's
+    symbol, Γ_U upright, Γ_H horizontal)."""
+    conds = holds["conditions"]
+    if not conds:
         raise ValueError("fig7_holds: no holds")
-    order = [c for c in CONDITIONS if c in holds_json] + sorted(set(holds_json) - set(CONDITIONS))
+    order = [c for c in CONDITIONS if c in conds] + sorted(set(conds) - set(CONDITIONS))
+    rows = max(len(conds[c]["examples"]) for c in order)
     with _style():
-        fig = Figure(figsize=(PAGE_WIDTH_IN, 1.9), layout="constrained")
-        for ax, cond in zip(np.atleast_1d(fig.subplots(1, len(order))), order, strict=True):
-            image = Path(eval_dir) / str(holds_json[cond].get("image", ""))
-            if image.is_file():
-                ax.imshow(mpimg.imread(image))
-            else:
-                ax.text(0.5, 0.5, "image missing", ha="center", va="center", transform=ax.transAxes)
-            link = holds_json[cond].get("linking")
-            ax.set_xlabel(f"{cond}, {gamma} = {link:.2f}" if link is not None else cond,
-                          fontsize=7)
-            ax.set(xticks=[], yticks=[])
-            for spine in ax.spines.values():
-                spine.set_visible(False)
+        fig = Figure(figsize=(PAGE_WIDTH_IN, 1.9 * rows), layout="constrained")
+        axes = np.asarray(fig.subplots(rows, len(order), squeeze=False))
+        for c, cond in enumerate(order):
+            for r, ax in enumerate(axes[:, c]):
+                if r >= len(conds[cond]["examples"]):
+                    ax.remove()
+                    continue
+                example = conds[cond]["examples"][r]
+                image = Path(eval_dir) / str(example.get("image", ""))
+                if image.is_file():
+                    ax.imshow(mpimg.imread(image))
+                else:
+                    ax.text(0.5, 0.5, "image missing", ha="center", va="center",
+                            transform=ax.transAxes)
+                head, _, tail = str(example["why"]).rpartition(": ")
+                why = "\n".join([cond, *textwrap.wrap(f"{head}:" if head else tail, 40),
+                                 *(textwrap.wrap(tail, 40) if head else [])])
+                ax.set_xlabel(why.replace("Γ", gamma), fontsize=6)
+                ax.set(xticks=[], yticks=[])
+                for spine in ax.spines.values():
+                    spine.set_visible(False)
     return fig
 
 

@@ -14,7 +14,7 @@ from . import water
 from .collect import Collection
 from .figures import GAMMA_H, fig7_holds, horizontal_online
 from .groups import SEEDS_EXPERIMENT
-from .page import Context, Page, add_videos, dist_cell, num, seeds_cell, table
+from .page import Context, Page, add_videos, dist_cell, holds_caption, num, seeds_cell, table
 from .stats import distribution
 from .targets import findings_lines
 
@@ -94,8 +94,7 @@ def page(ctx: Context) -> Page:
                  f"episode every 10 training episodes, mean of {water.SMOOTH} evaluations.")
     holds = water.horizontal_holds(ctx.everything)
     if holds is not None:
-        p.figure("fig_horizontal_holds.png", fig7_holds(*holds, gamma=GAMMA_H),
-                 "Final holds of the shipped horizontal policy on the three bodies (pictures "
-                 "protocol, one centre-placed episode each; Γ_H).")
+        p.figure("fig_horizontal_holds.png", fig7_holds(*holds, gamma=GAMMA_H), holds_caption(
+            holds[0], "Final holds of the shipped horizontal policy on the three bodies (Γ_H)"))
     add_videos(p, ctx, horizontal=True)
     return p if p.lines else Page(p.name, p.title, ["No horizontal runs.", ""])

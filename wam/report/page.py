@@ -165,10 +165,32 @@ def load_matrices(eval_dir: Path) -> dict[str, np.ndarray] | None:
         return {k: np.asarray(data[k]) for k in data.files}
 
 
-def load_holds(eval_dir: Path) -> dict[str, dict] | None:
-    """``eval/holds.json`` ({condition: {linking, image}}), or None."""
+def load_holds(eval_dir: Path) -> dict[str, Any] | None:
+    """``eval/holds.json`` as ``{rule, conditions: {condition: {drawn, held, failed,
+    examples: [{why, linking, image}]}}, matrices}``, or None. A file from before the rule
+    (``{condition: {linking, image}}``, one centre-placed episode each) reads as rule None,
+    each condition's one example ``centre-placed``."""
     path = eval_dir / "holds.json"
-    return json.loads(path.read_text(encoding="utf-8")) if path.exists() else None
+    if not path.exists():
+        return None
+    holds = json.loads(path.read_text(encoding="utf-8"))
+    if "rule" in holds:
+        return dict(holds)
+    return {"rule": None, "matrices": None, "conditions": {
+        cond: {"examples": [{**hold, "why": "centre-placed" + (
+            f": Γ {hold['linking']:.2f}" if hold.get("linking") is not None else "")}]}
+        for cond, hold in holds.items()}}
+
+
+def holds_caption(holds: Mapping[str, Any], what: str) -> str:
+    """Fig. 7's caption from ``holds.json``: how the ``what`` were chosen (its rule, or
+    centre-placed for a file without one) and, per condition, how many of the drawn held."""
+    conds = holds["conditions"]
+    if holds.get("rule") is None:
+        return f"{what} (pictures protocol, one centre-placed episode each: {', '.join(conds)})."
+    counts = "; ".join(f"{c}: {e['held']} of {e['drawn']} held" for c, e in conds.items()
+                       if "drawn" in e)
+    return f"{what}, chosen by the pictures protocol's rule: {holds['rule']}. Drawn: {counts}."
 
 
 def episode_videos(collection: Collection) -> dict[str, Path]:
@@ -186,10 +208,22 @@ def episode_videos(collection: Collection) -> dict[str, Path]:
     return out
 
 
+def video_why(gif: Path) -> tuple[str, str | None]:
+    """What a video shows and the rule it was chosen by, from its ``videos.json``; without
+    them, the old rule's words (the first, centre-placed episode) and None."""
+    path = gif.parent.parent / "videos.json"
+    videos = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
+    entry = (videos.get("videos") or {}).get(gif.stem) if "rule" in videos else None
+    return ((entry["why"], videos["rule"]) if entry
+            else ("the first deterministic episode of the video protocol", None))
+
+
 def add_videos(page: Page, ctx: Context, horizontal: bool) -> None:
     """The upright (or horizontal) videos, each a relative link when inside the report's folder
-    (``reports/runs``: no second copy in git), else a copy ``video_<name>.gif``."""
+    (``reports/runs``: no second copy in git), else a copy ``video_<name>.gif``; captioned
+    with what ``videos.json`` says they show, the rules once after them."""
     lines, out, root = [], ctx.out.resolve(), ctx.everything.root
+    rules: dict[str, Any] = {}
     for name, gif in episode_videos(ctx.everything).items():
         if name.startswith("horizontal") != horizontal:
             continue
@@ -200,10 +234,15 @@ def add_videos(page: Page, ctx: Context, horizontal: bool) -> None:
             page.files[target] = gif.read_bytes()
         run = gif.parent.parent.parent
         where = run.relative_to(root) if run.is_relative_to(root) else run.name
-        lines += [f"![{name}]({target})", "", f"*{name.replace('_', ' ')}* (`{where}`, the "
-                  "first deterministic episode of the video protocol)", ""]
+        why, rule = video_why(gif)
+        if rule is not None:
+            rules.setdefault(rule, where)
+        lines += [f"![{name}]({target})", "", f"*{name.replace('_', ' ')}* (`{where}`, {why})",
+                  ""]
     if lines:
-        page.lines += ["## Videos", "", *lines]
+        page.lines += ["## Videos", "", *lines, *(f"Videos of `{where}` chosen by the video "
+                                                  f"protocol's rule: {rule}." for rule, where
+                                                  in rules.items()), *([""] if rules else [])]
 
 
 def report_groups(results: Mapping[str, Any]) -> list[str]:

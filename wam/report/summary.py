@@ -22,6 +22,7 @@ from .page import (
     add_videos,
     digits_of,
     dist_cell,
+    holds_caption,
     link,
     load_holds,
     load_matrices,
@@ -34,7 +35,6 @@ from .page import (
 from .protocols import LABELS
 from .results import DRIFT, TABLE2
 from .stats import (
-    CONDITIONS,
     OBS_LABELS,
     SMOOTH_WINDOW,
     SUCCESS_THRESHOLD,
@@ -279,20 +279,23 @@ def page(ctx: Context) -> Page:
     eval_dir = primary_eval_dir(col)
     matrices = load_matrices(eval_dir) if eval_dir else None
     holds = load_holds(eval_dir) if eval_dir else None
-    p.lines += ["## Fig. 4 and Fig. 7 — one episode "
-                f"(`{eval_dir.parent.relative_to(col.root) if eval_dir else None}`)", ""]
+    where = eval_dir.parent.relative_to(col.root) if eval_dir else None
+    p.lines += [f"## Fig. 4 and Fig. 7 — {'examples' if holds and holds['rule'] else 'one episode'}"
+                f" (`{where}`)", ""]
     if matrices is not None:
         g0, g1 = (matrices.get(f"linking_{k}") for k in ("first", "final"))
+        which = ((holds or {}).get("matrices") or {})
         p.figure("fig4_heatmaps.png", fig4_heatmaps(matrices),
-                 "W_U and L_U at the first and final step of the pictures protocol's episode "
-                 "(the person at the square's centre, not a random draw: the rates are Table "
-                 f"II's); Γ_U rises from {num(None if g0 is None else float(g0))} to "
+                 "W_U and L_U at the first and final step of " + (
+                     f"the pictures protocol's {which['condition']} episode ({which['why']}; "
+                     "the rates are Table II's)" if which else
+                     "the pictures protocol's episode (the person at the square's centre, not a "
+                     "random draw: the rates are Table II's)")
+                 + f"; Γ_U rises from {num(None if g0 is None else float(g0))} to "
                  f"{num(None if g1 is None else float(g1))}.")
     if holds and eval_dir is not None:
         p.figure("fig7_holds.png", fig7_holds(holds, eval_dir),
-                 "Final holds of the pictures protocol (centre-placed, one episode per "
-                 f"condition: {', '.join(c for c in CONDITIONS if c in holds)}); the paper's "
-                 "examples are qualitative.")
+                 holds_caption(holds, "Final holds") + " The paper's examples are qualitative.")
     if matrices is None and not holds:
         p.lines += [f"No pictures: `{RUN_FIRST}`.", ""]
     add_videos(p, ctx, horizontal=False)

@@ -6,6 +6,7 @@ with holding (null when either is constant); then the rendered frames."""
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from collections.abc import Iterable, Sequence
@@ -157,13 +158,23 @@ def page(ctx: Context) -> Page:
                        f"{pct(g['gamma_success_pct'].max())} %.")
     p.lines.append("")
     for task, png in transport_frames(col).items():
-        rows = col.transport[(col.transport["task"] == task) & (
-            col.transport["path"] == str(png.parent.parent.relative_to(col.root)))]
-        first = rows.sort_values("episode").head(1)
-        held = "held" if len(first) and int(first["held"].iloc[0]) else "not held"
-        body = first["body"].iloc[0] if len(first) else "?"
-        load = " at the default self-support" if task == "lift" else ""
-        p.figure(f"transport_{task}_frames.png", png.read_bytes(),
-                 f"{task}{load}: frames of the first episode ({body} body, episode 0: "
-                 f"{held}), the one `wam.transport` renders, not a chosen example.")
+        p.figure(f"transport_{task}_frames.png", png.read_bytes(), strip_caption(col, task, png))
     return p
+
+
+def strip_caption(col: Any, task: str, png: Path) -> str:
+    """What a strip shows: its rows and the rule, from ``<stem>_frames.json``; without it
+    (before the rule), the first episode as the CSV says it ended."""
+    load = " at the default self-support" if task == "lift" else ""
+    record = png.with_suffix(".json")
+    if record.is_file():
+        strips = json.loads(record.read_text(encoding="utf-8"))
+        rows = "; ".join(f"row {i}: {s['why']}" for i, s in enumerate(strips["strips"], 1))
+        return f"{task}{load}: frames of {rows}. Chosen by the rule: {strips['rule']}."
+    rows = col.transport[(col.transport["task"] == task) & (
+        col.transport["path"] == str(png.parent.parent.relative_to(col.root)))]
+    first = rows.sort_values("episode").head(1)
+    held = "held" if len(first) and int(first["held"].iloc[0]) else "not held"
+    body = first["body"].iloc[0] if len(first) else "?"
+    return (f"{task}{load}: frames of the first episode ({body} body, episode 0: {held}), the "
+            "one `wam.transport` renders, not a chosen example.")
