@@ -47,7 +47,10 @@ def test_seeds_are_a_distribution_beside_the_shipped_policy(tmp_path: Path) -> N
     write_report(collect(root), tmp_path / "out", everything=everything)
     res = json.loads((tmp_path / "out" / "results.json").read_text())
     shipped = res["success"]["horizontal"]
-    assert shipped["mean"] == pytest.approx(97.4)  # the shipped policy's own row stays
+    published = pd.read_csv(SHIPPED / "eval" / "success.csv")
+    standard_rows = published[published["condition"] == "horizontal"]
+    by_batch = 100 * standard_rows.groupby("batch")["success"].mean()
+    assert shipped["mean"] == pytest.approx(by_batch.mean())  # the shipped policy's own row stays
     assert res["groups"]["success"]["horizontal"].startswith("horizontal_buoyant_perceive_envs16/")
     seeds = res["horizontal_seeds"]
     assert seeds["seeds"] == [0, 1, 2, 3, 4]
@@ -63,7 +66,7 @@ def test_seeds_are_a_distribution_beside_the_shipped_policy(tmp_path: Path) -> N
     readme = (tmp_path / "out" / "README.md").read_text()
     for text in (page, readme):
         assert "| condition | shipped policy | over seeds | per seed |" in text
-        assert "| horizontal | 97.4 ± 1.36 | " in text
+        assert f"| horizontal | {by_batch.mean():.1f} ± {by_batch.std(ddof=0):.2f} | " in text
         assert f"0: {standard['seeds']['0']:.1f}, 1: {standard['seeds']['1']:.1f}" in text
     cost = (tmp_path / "out" / "provenance.md").read_text()
     assert "seed 0 60.0 min, seed 1 120.0 min" in cost and "900.0 min in all" in cost
