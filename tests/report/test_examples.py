@@ -67,7 +67,7 @@ def test_old_holds_json_still_renders_and_says_centre_placed(tmp_path: Path) -> 
     holds = load_holds(tmp_path)
     assert holds is not None and holds["rule"] is None
     fig = fig7_holds(holds, tmp_path)
-    assert fig.axes[0].get_xlabel() == "standard\ncentre-placed: $\\Gamma_{\\mathrm{U}}$ 1.89"
+    assert fig.axes[0].get_xlabel() == "standard\ncentre-placed:\n$\\Gamma_{\\mathrm{U}}$ 1.89"
     assert "one centre-placed episode each: standard" in holds_caption(holds, "Final holds")
 
 
