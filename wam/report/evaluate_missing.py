@@ -1,14 +1,11 @@
 """The evaluations the report's figures need, run where a run lacks them (``python -m
 wam.report``, unless ``--no-evaluate``).
 
-What the paper's figures and tables read, over the runs of the compared training condition
-(``stats.select_runs``: upright, standard body, σ = 0 by default):
-
-- Table II, floating and the summary's ordering: ``success`` and ``floating`` on every run
-  (both write ``success.csv``, so they always run together);
-- Fig. 8 and the summary's noise rows: ``noise`` on every W+L run;
-- Fig. 4 and Fig. 7: ``pictures`` on one W+L run, the one the page shows
-  (``page.primary_eval_dir``: the lowest seed).
+Over the runs of the compared training condition (``stats.select_runs``: upright, standard
+body, σ = 0 by default): ``success`` and ``floating`` on every run (Table II, floating, the
+summary's ordering; both write ``success.csv``, so they always run together), ``noise`` on every
+W+L run (Fig. 8, the summary's noise rows), ``pictures`` on the W+L run the page shows (Fig. 4,
+Fig. 7; ``page.primary_eval_dir``: the lowest seed).
 
 An evaluation is there when its files are in the run's ``eval/`` and the last call of
 ``eval/meta.json`` (``wam.provenance.eval_calls``) that wrote them ran it with at least the
@@ -37,12 +34,8 @@ from .stats import select_runs
 
 @dataclass(frozen=True)
 class Budget:
-    """How many episodes an evaluation runs (``wam.evaluate``'s ``batches``, ``episodes``).
-
-    Attributes:
-        batches: batches of the success protocols.
-        episodes: episodes per batch (per σ for ``noise``).
-    """
+    """How many episodes an evaluation runs: ``batches`` of the success protocols, ``episodes``
+    per batch (per σ for ``noise``), as ``wam.evaluate``'s keys."""
 
     batches: int
     episodes: int
@@ -61,11 +54,8 @@ MODEL = "final_model.zip"
 
 
 def parse_budget(text: str) -> Budget:
-    """A budget by name (``paper``, ``quick``) or as ``BxE`` (batches × episodes, e.g. ``2x50``).
-
-    Raises:
-        ValueError: anything else, or a count below 1.
-    """
+    """A budget by name (``paper``, ``quick``) or as ``BxE`` (e.g. ``2x50``); ValueError for
+    anything else or a count below 1."""
     if text in BUDGETS:
         return BUDGETS[text]
     match = re.fullmatch(r"(\d+)[x×](\d+)", text.strip())
@@ -76,12 +66,8 @@ def parse_budget(text: str) -> Budget:
 
 @dataclass(frozen=True)
 class Evaluation:
-    """One ``wam.evaluate`` call the report needs.
-
-    Attributes:
-        run: the run folder (relative to the runs root).
-        protocols: the protocols it runs, in ``PROTOCOLS``' order.
-    """
+    """One ``wam.evaluate`` call the report needs: the ``run`` folder (relative to the runs
+    root) and the ``protocols`` it runs, in ``PROTOCOLS``' order."""
 
     run: str
     protocols: tuple[str, ...]
@@ -101,28 +87,11 @@ def _covers(call: Mapping[str, Any], budget: Budget, batches: bool = True) -> bo
         return False
 
 
-def _files_there(eval_dir: Path, name: str) -> bool:
-    """Whether every file ``PROTOCOLS[name]`` writes is in ``eval_dir`` (patterns: any match)."""
-    for file in PROTOCOLS[name].files:
-        if not any(eval_dir.glob(file.rstrip("/"))):
-            return False
-    return True
-
-
 def missing(eval_dir: Path, wanted: Iterable[str], budget: Budget,
             scenario: str = "upright") -> tuple[str, ...]:
-    """Which of ``wanted`` a run's ``eval/`` lacks at ``budget`` (see the module docstring).
-
-    Args:
-        eval_dir: the run's ``eval/`` folder (it need not exist).
-        wanted: protocol names of ``wam.evaluate``.
-        budget: the budget asked.
-        scenario: the run's scenario (a protocol that does not run on it is never missing).
-
-    Returns:
-        The protocols to run, in ``PROTOCOLS``' order; ``success`` and ``floating`` both when
-        either is missing (they rewrite one file together).
-    """
+    """Which of ``wanted`` (protocol names) a run's ``eval/`` (which need not exist) lacks at
+    ``budget``, in ``PROTOCOLS``' order (module docstring); never one that does not run on the
+    run's ``scenario``; ``success`` and ``floating`` both when either is missing."""
     wanted = [n for n in PROTOCOLS if n in set(wanted) and runs_on(n, scenario)]
     calls = eval_calls(eval_dir)
     out: set[str] = set()
@@ -133,19 +102,15 @@ def missing(eval_dir: Path, wanted: Iterable[str], budget: Budget,
         else:
             call = _last_call(calls, [name])
             ok = bool(call) and (name != "noise" or _covers(call, budget, batches=False))
-        if not (ok and _files_there(eval_dir, name)):
+        if not (ok and all(any(eval_dir.glob(f.rstrip("/"))) for f in PROTOCOLS[name].files)):
             out |= {n for n in wanted if n in SUCCESS} if name in SUCCESS else {name}
     return tuple(n for n in PROTOCOLS if n in out)
 
 
 def wanted_protocols(runs: pd.DataFrame, scenario: str = "upright", body: str = "standard",
                      sigma: float = 0.0) -> dict[str, tuple[str, ...]]:
-    """What the paper's figures read from each run: ``{path: protocols}`` (module docstring).
-
-    Args:
-        runs: the complete runs (``Collection.complete_runs``).
-        scenario, body, sigma: the training condition the report compares.
-    """
+    """What the paper's figures read from each of the complete ``runs`` of the compared
+    training condition: ``{path: protocols}`` (module docstring)."""
     runs = select_runs(runs, scenario, body, sigma)
     out: dict[str, tuple[str, ...]] = {str(p): SUCCESS for p in sorted(runs["path"])}
     wl = runs[runs["obs"] == "wl"]
@@ -159,18 +124,9 @@ def wanted_protocols(runs: pd.DataFrame, scenario: str = "upright", body: str = 
 
 def plan(root: Path, runs: pd.DataFrame, budget: Budget, scenario: str = "upright",
          body: str = "standard", sigma: float = 0.0) -> tuple[list[Evaluation], list[str]]:
-    """The evaluations missing under ``root`` for the report, one per run that lacks any.
-
-    Args:
-        root: the runs root the paths are relative to.
-        runs: the complete runs (``Collection.complete_runs``).
-        budget: the budget asked.
-        scenario, body, sigma: the training condition the report compares.
-
-    Returns:
-        The evaluations to run, and the runs that lack one but cannot be evaluated (no
-        ``final_model.zip``: e.g. the compact runs published in ``reports/runs``).
-    """
+    """The evaluations missing under ``root`` for the report, one per run that lacks any, and
+    the runs that lack one but cannot be evaluated (no ``final_model.zip``: e.g. the compact
+    runs published in ``reports/runs``)."""
     by_path = runs.set_index("path")
     out, without_model = [], []
     for path, wanted in wanted_protocols(runs, scenario, body, sigma).items():
@@ -191,31 +147,18 @@ def command(run_dir: Path, evaluation: Evaluation, budget: Budget, n_envs: int) 
 
 def run(root: Path, evaluations: Sequence[Evaluation], budget: Budget, n_envs: int = 8,
         jobs: int = 2) -> dict[str, float]:
-    """Run ``evaluations`` ``jobs`` at a time, a progress line as each ends.
-
-    Args:
-        root: the runs root.
-        evaluations: from :func:`plan`.
-        budget: the budget of every call.
-        n_envs: environments per evaluation.
-        jobs: evaluations at once.
-
-    Returns:
-        Wall time per stage name, s.
-
-    Raises:
-        SystemExit: an evaluation failed (its log's tail is printed).
-    """
+    """Run ``evaluations`` (``plan``'s) ``jobs`` at a time, a progress line as each ends;
+    returns the wall time per stage name (s). SystemExit when one fails (its log's tail is
+    printed)."""
     timings: dict[str, float] = {}
     if not evaluations:
         return timings
     done = [0]
-    total = len(evaluations)
 
     def progress(evaluation: Evaluation) -> Callable[[], list[Stage]]:
         def then() -> list[Stage]:
             done[0] += 1
-            print(f"[report] evaluation {done[0]}/{total} done: {evaluation.run} "
+            print(f"[report] evaluation {done[0]}/{len(evaluations)} done: {evaluation.run} "
                   f"({', '.join(evaluation.protocols)})", flush=True)
             return []
         return then
@@ -230,29 +173,21 @@ def run(root: Path, evaluations: Sequence[Evaluation], budget: Budget, n_envs: i
 
 def budget_line(root: Path, runs: pd.DataFrame, budget: Budget | None, ran: int,
                 scenario: str = "upright", body: str = "standard", sigma: float = 0.0) -> str:
-    """The page's sentence on the evaluations: the budget asked, what the runs' ``eval/meta.json``
-    record per protocol, and how many were run now.
-
-    Args:
-        root: the runs root.
-        runs: the complete runs.
-        budget: the budget asked (None: ``--no-evaluate``).
-        ran: evaluations run by this report.
-        scenario, body, sigma: the training condition the report compares.
-    """
+    """The page's sentence on the evaluations: the ``budget`` asked (None: ``--no-evaluate``),
+    what the complete ``runs``' ``eval/meta.json`` record per protocol, and how many were
+    ``ran`` by this report."""
     found: dict[str, dict[str, int]] = {}
     for path, wanted in wanted_protocols(runs, scenario, body, sigma).items():
         calls = eval_calls(root / path / "eval")
         for name in wanted:
             call = _last_call(calls, SUCCESS if name in SUCCESS else [name])
-            if not call or name not in (call.get("protocols") or ()):
-                continue
-            key = ("any budget" if name == "pictures" else f"{call.get('episodes')} episodes"
-                   if name == "noise" else f"{call.get('batches')} × {call.get('episodes')}")
-            found.setdefault(name, {}).setdefault(key, 0)
-            found[name][key] += 1
-    parts = [f"{name} " + ", ".join(f"{n} run{'s' if n > 1 else ''} at {k}" if k != "any budget"
-                                    else f"{n} run{'s' if n > 1 else ''}"
+            if call and name in (call.get("protocols") or ()):
+                e = call.get("episodes")
+                key = ("" if name == "pictures" else f" at {e} episodes" if name == "noise"
+                       else f" at {call.get('batches')} × {e}")
+                found.setdefault(name, {}).setdefault(key, 0)
+                found[name][key] += 1
+    parts = [f"{name} " + ", ".join(f"{n} run{'s' if n > 1 else ''}{k}"
                                     for k, n in found[name].items())
              for name in PROTOCOLS if name in found]
     asked = ("none run (`--no-evaluate`)" if budget is None else
