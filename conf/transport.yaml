@@ -27,7 +27,8 @@ hold_keeping: true
 # anchor or buoyant; task=cradle (lift a person floating on their back out of the water) needs
 # buoyant
 water: null
-# render frames of the first body's first episode into eval/<stem>_frames.png, stem =
+# render frames of the first held and the first not-held episode of the episode list (bodies in
+# order) into eval/<stem>_frames.png, the rule and reasons in <stem>_frames.json; stem =
 # transport_drag, transport_lift (default self-support), transport_lift-full (self-support 0)
 # or transport_lift-ss<percent> (any other share); the displacement plot is eval/<stem>.png
 frames: true

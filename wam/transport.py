@@ -15,7 +15,9 @@ motion, controller and placement, so the hold is the one the policy was trained 
 
 Writes ``<run_dir>/eval/transport.csv`` (rows of other tasks and of lifts at other
 self-supports are kept), a plot of the displacements ``eval/<stem>.png`` and rendered frames of
-the first episode ``eval/<stem>_frames.png``, where ``<stem>`` is ``transport_<task>`` for a
+two episodes chosen by a stated rule, the first held and the first not-held one of the episode
+list, ``eval/<stem>_frames.png`` (the rule and each row's reason in ``<stem>_frames.json``,
+``wam.protocols.transport_pictures``), where ``<stem>`` is ``transport_<task>`` for a
 drag and a lift at the default self-support, ``transport_lift-full`` at full weight and
 ``transport_lift-ss<percent>`` otherwise (see ``output_stem``), and prints, per body, the
 fraction of Γ-successful holds that also hold physically and the point-biserial correlation of

@@ -358,15 +358,15 @@ def test_manifest_detects_swaps_and_unlisted_policies(tmp_path: Path) -> None:
 def test_reproduce_check_refuses_a_swapped_policy(tmp_path: Path,
                                                   monkeypatch: pytest.MonkeyPatch,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
-    from wam import reproduce
+    from wam.reproduce import check
 
     data = json.loads((REPO / "reports" / "policies.json").read_text())
     data["policies"][0]["sha256"] = "0" * 64
     manifest = tmp_path / "policies.json"
     manifest.write_text(json.dumps(data))
-    monkeypatch.setattr(reproduce, "MANIFEST", manifest)
-    monkeypatch.setattr(reproduce, "_run", lambda *a: pytest.fail("evaluated before the check"))
-    assert reproduce.check() == 2
+    monkeypatch.setattr(check, "MANIFEST", manifest)
+    monkeypatch.setattr(check, "_run", lambda *a: pytest.fail("evaluated before the check"))
+    assert check.check() == 2
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and err.startswith("error: shipped policy does not match")
 

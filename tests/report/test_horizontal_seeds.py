@@ -80,3 +80,19 @@ def test_without_seeds_nothing_is_added(tmp_path: Path) -> None:
     assert horizontal.results(collect(tmp_path, domain=None)) == {}
     assert "Over every seed" not in "\n".join(summary.horizontal_line(
         {"success": {"horizontal": {"mean": 97.4, "std": 1.36}}}))
+
+
+def test_reach_lines_count_the_heights_with_a_cradle() -> None:
+    from wam.report.horizontal import reach_lines
+
+    calibration = {"cradle_reach": {
+        "linking_ref": 1.5, "git_commit": "abc1234",
+        "stout": {"-0.04": {"searched": 0.9}, "+0.00": {"searched": 1.62},
+                  "+0.04": {"searched": 1.7}}}}
+    results = {"horizontal_seeds": {"conditions": {"horizontal-stout": {
+        "mean": 1.1, "ci95": [0.2, 2.2], "iqm": 0.9, "n": 5, "seeds": {}}}}}
+    lines = reach_lines(calibration, results)
+    row = next(line for line in lines if line.startswith("| horizontal-stout"))
+    assert "| 2 of 3 | 0.90–1.70 |" in row and "1.1 [0.2, 2.2]" in row
+    assert "abc1234" in lines[0]
+    assert reach_lines({}, results) == []

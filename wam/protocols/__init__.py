@@ -58,7 +58,8 @@ PROTOCOLS: dict[str, Protocol] = {p.name: p for p in (
     Protocol("video", "wam.protocols.video", ("videos.json", "videos/")),
     Protocol("water", "wam.protocols.waters", ("water.csv",)),
     Protocol("transport", "wam.protocols.transport_protocol",
-             ("transport.csv", "transport_*.png", "videos/"), command="wam.transport"),
+             ("transport.csv", "transport_*.png", "transport_*_frames.json", "videos/"),
+             command="wam.transport"),
 )}
 """Every protocol, in ``wam.config.EVAL_PROTOCOLS``'s order, then ``transport``."""
 

@@ -63,6 +63,32 @@ def seeds_lines(results: Mapping[str, Any]) -> list[str]:
                    seeds_rows(results))]
 
 
+def reach_lines(calibration: Mapping[str, Any] | None,
+                results: Mapping[str, Any]) -> list[str]:
+    """Whether a cradle exists on each lying body (``calibration.json``'s ``cradle_reach``:
+    the kinematic search at each height the waves sweep) beside the seeds' success."""
+    reach = (calibration or {}).get("cradle_reach") or {}
+    seeds = (results.get("horizontal_seeds") or {}).get("conditions") or {}
+    rows = []
+    for condition in CONDITIONS:
+        body = condition.removeprefix("horizontal").removeprefix("-") or "standard"
+        heights = reach.get(body) or {}
+        if not heights:
+            continue
+        found = [float(h["searched"]) for h in heights.values()]
+        above = [dz for dz, h in heights.items() if float(h["searched"]) > reach["linking_ref"]]
+        rows.append([condition, f"{len(above)} of {len(found)}",
+                     f"{num(min(found))}–{num(max(found))}", dist_cell(seeds.get(condition), 1)])
+    if not rows:
+        return []
+    return [f"Does a cradle exist? The kinematic search from below (`python -m wam.calibrate "
+            f"--cradle-reach`, at {reach.get('git_commit', '?')}) at each still-body height the "
+            "waves sweep: heights where its Γ_H passes 1.5 (a cradle exists there), the range of "
+            "the searched Γ_H, beside the seeds' success (docs/horizontal.md):", "",
+            *table(["condition", "heights with a cradle", "searched Γ_H", "success over seeds"],
+                   rows)]
+
+
 def page(ctx: Context) -> Page:
     """The horizontal page (no data: says so)."""
     res = ctx.results
@@ -78,6 +104,7 @@ def page(ctx: Context) -> Page:
                                  r["n_episodes"]] for c, r in rows.items()])]
         p.lines += findings_lines(res, {group}, only=group)
     p.lines += seeds_lines(res)
+    p.lines += reach_lines(ctx.meta.get("calibration"), res)
     training = pd.DataFrame((res.get("water") or {}).get("training") or [])
     if not training.empty:
         p.lines += ["Every horizontal run (standard body, waves) by the water it trained in "

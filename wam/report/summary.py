@@ -155,24 +155,23 @@ def not_evaluated(results: Mapping[str, Any]) -> list[str]:
 def horizontal_line(results: Mapping[str, Any]) -> list[str]:
     """The horizontal hold under the table: the shipped policy (the paper gives no number) and,
     when trained, the distribution over every seed of the recipe."""
-    row = (results.get("success") or {}).get("horizontal")
+    row: dict[str, Any] = (results.get("success") or {}).get("horizontal") or {}
     seeds = results.get("horizontal_seeds") or {}
     if not row and not seeds:
         return []
     goal = float(load_targets()["horizontal"]["goal"])
     group = (results.get("groups") or {}).get("success", {}).get("horizontal", "?")
-    out = [f"Horizontal hold (the paper shows it, Fig. 7, with no number): the shipped "
-           f"horizontal policy (`{group}`, one policy, 5 × 100 episodes) holds the standard "
-           f"body in {num(row['mean'], 1)} ± {num(row['std'], 2)} % (goal ≥ {num(goal, 0)} %: "
-           f"{'met' if row['mean'] >= goal else 'missed'}); {link('horizontal')}.", ""] if row \
-        else []
-    if seeds:
+    if seeds:  # the claim is the distribution; the shipped policy is one column of it
         dist = (seeds.get("conditions") or {}).get("horizontal")
-        out += [f"Over every seed of the recipe (`{seeds['group']}`; goal ≥ {num(goal, 0)} %: "
-                f"{goal_verdict(dist, goal)}):", "",
+        return [f"Horizontal hold (the paper shows it, Fig. 7, with no number), over every "
+                f"seed of the recipe (`{seeds['group']}`; goal ≥ {num(goal, 0)} %: "
+                f"{goal_verdict(dist, goal)}); {link('horizontal')}:", "",
                 *table(["condition", "shipped policy", "over seeds", "per seed"],
                        seeds_rows(results))]
-    return out
+    return [f"Horizontal hold (the paper shows it, Fig. 7, with no number): the shipped "
+            f"horizontal policy (`{group}`, one policy, 5 × 100 episodes) holds the standard "
+            f"body in {num(row['mean'], 1)} ± {num(row['std'], 2)} % (goal ≥ {num(goal, 0)} %: "
+            f"{'met' if row['mean'] >= goal else 'missed'}); {link('horizontal')}.", ""]
 
 
 def differences(results: Mapping[str, Any], versions: Mapping[str, str]) -> list[str]:
