@@ -66,19 +66,20 @@ def test_cpu_without_cpuinfo_says_unknown(monkeypatch, tmp_path) -> None:
 
 def test_pin_kernels_sets_unset_pins_and_keeps_a_users_choice(monkeypatch) -> None:
     """On an AVX2+FMA CPU every ``KERNEL_PINS`` entry is set where unset; a value already in the
-    environment wins; ``cpu()`` records the pins in effect."""
+    environment wins; ``cpu()`` records the pins in effect. MKL is not pinned (it would move
+    this machine's training runs)."""
     import wam
     from wam import provenance
 
     monkeypatch.setattr(wam, "_has_avx2_fma", lambda: True)
     for key in wam.KERNEL_PINS:
         monkeypatch.delenv(key, raising=False)
-    monkeypatch.setenv("MKL_CBWR", "COMPATIBLE")
+    monkeypatch.setenv("ONEDNN_MAX_CPU_ISA", "AVX512_CORE")
     pins = wam.pin_kernels()
-    assert pins["MKL_CBWR"] == "COMPATIBLE"
+    assert pins["ONEDNN_MAX_CPU_ISA"] == "AVX512_CORE"
     assert pins["ATEN_CPU_CAPABILITY"] == "avx2"
-    assert set(pins) == set(wam.KERNEL_PINS)
-    assert "MKL_CBWR=COMPATIBLE" in provenance.cpu()["kernel_pins"]
+    assert set(pins) == set(wam.KERNEL_PINS) and "MKL_CBWR" not in wam.KERNEL_PINS
+    assert "ONEDNN_MAX_CPU_ISA=AVX512_CORE" in provenance.cpu()["kernel_pins"]
 
 
 def test_pin_kernels_leaves_other_cpus_alone(monkeypatch) -> None:

@@ -9,20 +9,20 @@ from __future__ import annotations
 import os
 
 KERNEL_PINS = {
-    "MKL_CBWR": "AVX2",
     "ATEN_CPU_CAPABILITY": "avx2",
     "ONEDNN_MAX_CPU_ISA": "AVX2",
     "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR",
 }
-"""Environment settings that make MKL (torch's BLAS: the policy's matrix products), torch's own
-kernels, oneDNN and numpy run their AVX2 code on every x86-64 CPU that has AVX2 and FMA, rather
-than AVX-512 code where the CPU has it. Measured on an AVX2-only AMD EPYC (issue #25): each is
-bit-for-bit a no-op there, while ``MKL_CBWR=COMPATIBLE`` changes an evaluation's episodes, so
-MKL's kernel choice reaches the numbers (evaluations published from an earlier machine, whose
-CPU was not recorded, differ from this machine's by up to 0.6 points: docs/reproducibility.md;
-without an AVX-512 machine here, that the pins make the two agree is expected, not measured). A value
-already in the environment wins (``os.environ.setdefault``), so a user can still ask for other
-kernels."""
+"""Environment settings that make torch's own kernels, oneDNN and numpy run their AVX2 code on
+every x86-64 CPU that has AVX2 and FMA, rather than AVX-512 code where the CPU has it. Measured
+on an AVX2-only AMD EPYC (issue #25): each is bit for bit a no-op there, in training and in
+evaluation, so no published number moves. MKL (torch's BLAS) is not pinned: ``MKL_CBWR=AVX2``
+is a no-op in an evaluation here but changes a training run's episodes in the last bits from
+its first episode (and ``MKL_CBWR=COMPATIBLE`` an evaluation's), so pinning it would change
+every published run; MKL's kernel choice still differs between CPU kinds
+(docs/reproducibility.md). A value already in the environment wins (``os.environ.setdefault``),
+so a user can still ask for other kernels, e.g. ``MKL_CBWR=AVX2`` to reproduce runs made with
+it (their ``summary.json`` records ``cpu.kernel_pins``)."""
 
 
 def _has_avx2_fma() -> bool:
