@@ -29,7 +29,7 @@ def test_every_per_scenario_table_covers_the_scenarios() -> None:
         assert set(table) == set(SCENARIOS), table
 
 
-def test_every_per_obs_mode_table_covers_the_modes() -> None:
+def test_every_per_obs_table_covers_the_modes() -> None:
     assert stats.OBS_ORDER == tuple(representation.OBS_MODES)
     for table in (stats.OBS_LABELS, figures.OBS_COLORS):
         assert set(table) == set(representation.OBS_MODES), table

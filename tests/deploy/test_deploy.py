@@ -119,7 +119,7 @@ def test_controller_reproduces_env_pipeline(runs: dict[str, Path], run: str) -> 
     env = HoldingEnv(**env_kwargs(cfg))
     _fresh_kinematics(env)
     scene, scale = env.unwrapped.scene, float(cfg.env.action_scale)
-    assert (ctrl.scenario, ctrl.obs_mode, ctrl.action_scale, ctrl.laplacian_graph,
+    assert (ctrl.scenario, ctrl.obs, ctrl.action_scale, ctrl.laplacian_graph,
             ctrl.action) == (cfg.scenario.name, cfg.obs.name, scale, cfg.env.laplacian_graph,
                              cfg.env.action)
     assert env.action == ctrl.action == ("absolute" if run == "wl-absolute" else "delta")
@@ -262,9 +262,9 @@ def test_load_paths(runs: dict[str, Path], tmp_path: Path) -> None:
     with pytest.raises(FileNotFoundError, match="config"):
         HoldingController.load(zip_only)
     ctrl = HoldingController.load(zip_only, runs["w"] / "config.yaml")
-    assert ctrl.obs_mode == "w"
+    assert ctrl.obs == "w"
     shutil.copy(runs["w"] / "config.yaml", tmp_path / "config.yaml")
-    assert HoldingController.load(zip_only).obs_mode == "w"
+    assert HoldingController.load(zip_only).obs == "w"
     with pytest.raises(ValueError, match="do not fit the network"):
         HoldingController.load(zip_only, runs["pos"] / "config.yaml")
     with pytest.raises(FileNotFoundError):

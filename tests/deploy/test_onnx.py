@@ -65,9 +65,9 @@ def test_onnx_and_torch_controllers_agree_over_whole_episodes(exported: dict[str
     cfg = load_run_config(run / "config.yaml")
     torch_ctrl = HoldingController.load(run)
     onnx_ctrl = HoldingController.load(exported[name])
-    assert (onnx_ctrl.scenario, onnx_ctrl.obs_mode, onnx_ctrl.action_scale,
+    assert (onnx_ctrl.scenario, onnx_ctrl.obs, onnx_ctrl.action_scale,
             onnx_ctrl.laplacian_graph, onnx_ctrl.action) == (
-        torch_ctrl.scenario, torch_ctrl.obs_mode, torch_ctrl.action_scale,
+        torch_ctrl.scenario, torch_ctrl.obs, torch_ctrl.action_scale,
         torch_ctrl.laplacian_graph, torch_ctrl.action)
     assert onnx_ctrl.model.settings["max_steps"] == int(cfg.env.max_steps)
     env = HoldingEnv(**env_kwargs(cfg))

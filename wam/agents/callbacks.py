@@ -107,7 +107,8 @@ class TrainingMonitor(BaseCallback):
         self.t0 = time.perf_counter()
         n = self.training_env.num_envs
         self.ep_reward, self.ep_len = np.zeros(n), np.zeros(n, dtype=int)
-        self.episodes_file = self._open("episodes.csv", episode_fields(self.curriculum > 0.0, self.noise))
+        self.episodes_file = self._open("episodes.csv",
+                                        episode_fields(self.curriculum > 0.0, self.noise))
         self.eval_file = self._open("online_eval.csv", EVAL_FIELDS)
         self.bar = tqdm(total=self.total_episodes, initial=self.episodes, unit="ep",
                         disable=not self.show_progress, dynamic_ncols=True)

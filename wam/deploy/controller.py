@@ -211,7 +211,7 @@ class HoldingController:
         model: the trained ``RecurrentPPO``, or an ``OnnxPolicy`` (its export, run with
             onnxruntime).
         scenario: ``upright`` or ``horizontal`` (chooses the representation).
-        obs_mode: ``wl``, ``w`` or ``pos``; must match the model's observation space.
+        obs: ``wl``, ``w`` or ``pos``; must match the model's observation space.
         action_scale: radians of target change per unit action (the training env's).
         laplacian_graph: ``step`` or ``episode`` (the training env's; see ``HoldingEnv``): with
             ``episode`` the first step after ``reset`` fixes the Laplacian graph.
@@ -220,18 +220,18 @@ class HoldingController:
             step after ``reset`` are the posture the actions are relative to.
     """
 
-    def __init__(self, model: RecurrentPPO | OnnxPolicy, scenario: str, obs_mode: str,
+    def __init__(self, model: RecurrentPPO | OnnxPolicy, scenario: str, obs: str,
                  action_scale: float, laplacian_graph: str = "step",
                  action: str = "delta") -> None:
-        self.policy_io = PolicyIO(scenario, obs_mode, action_scale, laplacian_graph, action)
+        self.policy_io = PolicyIO(scenario, obs, action_scale, laplacian_graph, action)
         expected = self.policy_io.shapes
         space = getattr(model.observation_space, "spaces", {})
         actual = {k: tuple(s.shape) for k, s in space.items()}
         if actual != expected:
             raise ValueError(f"the policy observes {actual}, but scenario={scenario} "
-                             f"obs={obs_mode} gives {expected}; is the config the run's own?")
+                             f"obs={obs} gives {expected}; is the config the run's own?")
         self.model = model
-        self.scenario, self.obs_mode, self.action_scale = scenario, obs_mode, float(action_scale)
+        self.scenario, self.obs, self.action_scale = scenario, obs, float(action_scale)
         self.laplacian_graph = laplacian_graph
         self.action = action
         self.kinematics = BaxterKinematics()

@@ -83,7 +83,7 @@ def export_onnx(policy_path: str | Path, out: str | Path,
     zip_path, config = _resolve_paths(policy_path, config_path)
     ctrl = HoldingController.load(policy_path, config_path)
     cfg = load_run_config(config)
-    settings = {"scenario": ctrl.scenario, "obs": ctrl.obs_mode,
+    settings = {"scenario": ctrl.scenario, "obs": ctrl.obs,
                 "action_scale": ctrl.action_scale, "laplacian_graph": ctrl.laplacian_graph,
                 "action": ctrl.action, "max_steps": int(cfg.env.max_steps),
                 "source": str(zip_path)}

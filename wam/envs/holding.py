@@ -127,7 +127,7 @@ class HoldingEnv(gym.Env):
             controller = ControllerParams(**controller)
         if isinstance(placement, dict):
             placement = dataclasses.replace(DEFAULT_PLACEMENTS[scenario], **placement)
-        self.scenario, self.obs_mode = scenario, obs
+        self.scenario, self.obs = scenario, obs
         self.noise_sigma, self.max_steps = float(noise_sigma), int(max_steps)
         self.action_scale = float(action_scale)
         self.laplacian_graph = laplacian_graph

@@ -114,7 +114,7 @@ class PolicyIO:
     def __init__(self, scenario: str, obs: str, action_scale: float,
                  laplacian_graph: str = "step", action: str = "delta") -> None:
         check_policy_settings(scenario, obs, action_scale, laplacian_graph, action)
-        self.scenario, self.obs_mode = scenario, obs
+        self.scenario, self.obs = scenario, obs
         self.action_scale = float(action_scale)
         self.laplacian_graph = laplacian_graph
         self.action = action
@@ -146,7 +146,7 @@ class PolicyIO:
         """
         if self.laplacian_graph == "episode" and graph is None:
             graph = rep.graph()
-        return representation.observation(rep, self.obs_mode, graph,
+        return representation.observation(rep, self.obs, graph,
                                           self.laplacian_graph), graph
 
     def observe(self, rep: representation.Representation) -> dict[str, np.ndarray]:

@@ -73,7 +73,7 @@ class Evaluation:
     protocols: tuple[str, ...]
 
 
-def _last_call(calls: Sequence[Mapping[str, Any]], names: Iterable[str]) -> Mapping[str, Any]:
+def last_call(calls: Sequence[Mapping[str, Any]], names: Iterable[str]) -> Mapping[str, Any]:
     """The latest call that ran any of ``names`` (``{}`` if none)."""
     names = set(names)
     return next((c for c in reversed(calls) if names & set(c.get("protocols") or ())), {})
@@ -97,10 +97,10 @@ def missing(eval_dir: Path, wanted: Iterable[str], budget: Budget,
     out: set[str] = set()
     for name in wanted:
         if name in SUCCESS:
-            call = _last_call(calls, SUCCESS)
+            call = last_call(calls, SUCCESS)
             ok = name in (call.get("protocols") or ()) and _covers(call, budget)
         else:
-            call = _last_call(calls, [name])
+            call = last_call(calls, [name])
             ok = bool(call) and (name != "noise" or _covers(call, budget, batches=False))
         if not (ok and all(any(eval_dir.glob(f.rstrip("/"))) for f in PROTOCOLS[name].files)):
             out |= {n for n in wanted if n in SUCCESS} if name in SUCCESS else {name}
@@ -180,7 +180,7 @@ def budget_line(root: Path, runs: pd.DataFrame, budget: Budget | None, ran: int,
     for path, wanted in wanted_protocols(runs, scenario, body, sigma).items():
         calls = eval_calls(root / path / "eval")
         for name in wanted:
-            call = _last_call(calls, SUCCESS if name in SUCCESS else [name])
+            call = last_call(calls, SUCCESS if name in SUCCESS else [name])
             if call and name in (call.get("protocols") or ()):
                 e = call.get("episodes")
                 key = ("" if name == "pictures" else f" at {e} episodes" if name == "noise"

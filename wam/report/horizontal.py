@@ -12,9 +12,21 @@ import pandas as pd
 
 from . import water
 from .collect import Collection
+from .evaluate_missing import SUCCESS
 from .figures import GAMMA_H, fig7_holds, horizontal_online
 from .groups import SEEDS_EXPERIMENT
-from .page import Context, Page, add_videos, dist_cell, holds_caption, num, seeds_cell, table
+from .page import (
+    Context,
+    Page,
+    add_videos,
+    budget,
+    dist_cell,
+    holds_caption,
+    num,
+    prose,
+    seeds_cell,
+    table,
+)
 from .stats import distribution
 from .targets import findings_lines
 
@@ -25,7 +37,7 @@ CONDITIONS = ("horizontal", "horizontal-slim", "horizontal-stout")
 def results(everything: Collection) -> dict[str, Any]:
     """``results.json["horizontal_seeds"]`` (``{}`` without the experiment): its group (the one
     with most seeds), ``seeds``, per condition the success (%) over seeds
-    (``stats.distribution``: each seed's 5 × 100 episodes), every seed's training wall time."""
+    (``stats.distribution``), every seed's training wall time."""
     runs = everything.complete_runs
     runs = runs[runs["experiment"] == SEEDS_EXPERIMENT]
     if runs.empty:
@@ -50,17 +62,19 @@ def seeds_rows(results: Mapping[str, Any]) -> list[list[str]]:
             for c in CONDITIONS if shipped.get(c) or seeds.get(c)]
 
 
-def seeds_lines(results: Mapping[str, Any]) -> list[str]:
-    """The shipped policy beside every seed of the recipe (no seeds: nothing)."""
+def seeds_table(results: Mapping[str, Any]) -> list[str]:
+    """``seeds_rows`` as a table."""
+    return table(["condition", "shipped policy", "over seeds", "per seed"], seeds_rows(results))
+
+
+def seeds_lines(results: Mapping[str, Any], evaluated: str = "?") -> list[str]:
+    """The shipped policy beside every seed of the recipe (``evaluated``: each seed's
+    evaluation budget, ``page.budget``; no seeds: nothing)."""
     res = results.get("horizontal_seeds") or {}
     if not res:
         return []
-    return [f"The recipe on every seed (`{res['group']}`, seeds "
-            f"{', '.join(map(str, res['seeds']))}; each 5 × 100 episodes): success (%) mean "
-            "[95 % stratified-bootstrap interval], IQM over seeds, every seed's value, beside "
-            "the shipped policy (one seed, mean ± s.d. over its batches):", "",
-            *table(["condition", "shipped policy", "over seeds", "per seed"],
-                   seeds_rows(results))]
+    return [prose("horizontal.seeds", group=res["group"], evaluated=evaluated,
+                  seeds=", ".join(map(str, res["seeds"]))), "", *seeds_table(results)]
 
 
 def reach_lines(calibration: Mapping[str, Any] | None,
@@ -91,19 +105,23 @@ def reach_lines(calibration: Mapping[str, Any] | None,
 
 def page(ctx: Context) -> Page:
     """The horizontal page (no data: says so)."""
-    res = ctx.results
+    res, everything, success = ctx.results, ctx.everything, ctx.collection.success
     p = Page("horizontal", "The horizontal hold (beyond the paper's numbers)", [])
     rows = {c: r for c, r in (res.get("success") or {}).items() if c.startswith("horizontal")
             and r}
     if rows:
         group = (res.get("groups") or {}).get("success", {}).get("horizontal", "?")
+        batches = budget(ctx.collection, success.loc[success["condition"].isin(list(rows)),
+                                                     "path"], SUCCESS, "{b} batch{es} of {e}")
         p.lines += [f"Table II protocol on the lying body, one policy (`{group}`), mean ± "
-                    "population s.d. over 5 batches of 100 episodes (success: final Γ_H > 1.5):",
+                    f"population s.d. over {batches} episodes (success: final Γ_H > 1.5):",
                     "", *table(["condition", "success (%)", "episodes"],
                                [[c, f"{num(r['mean'], 1)} ± {num(r['std'], 2)}",
                                  r["n_episodes"]] for c, r in rows.items()])]
         p.lines += findings_lines(res, {group}, only=group)
-    p.lines += seeds_lines(res)
+    seeds = everything.success[everything.success["group"] == (res.get("horizontal_seeds")
+                                                                or {}).get("group")]
+    p.lines += seeds_lines(res, budget(everything, seeds["path"], SUCCESS))
     p.lines += reach_lines(ctx.meta.get("calibration"), res)
     training = pd.DataFrame((res.get("water") or {}).get("training") or [])
     if not training.empty:

@@ -1,18 +1,15 @@
-"""What every page is made of: the ``Context`` a page reads, the ``Page`` it returns (markdown
-lines and files), the formatting every number goes through (a missing number reads ``n/a``, a
-missing text ``–``), and the single-run files pages show (Fig. 4/7, videos).
-
-A page is one module with ``page(ctx) -> Page``: it reads the grouped runs and ``results.json``
-(computed once, ``results``) and returns its text and figures; ``write`` writes them.
-"""
+"""What every page is made of: the ``Context`` a page reads, the ``Page`` it returns, the one
+formatting of numbers (missing: ``n/a``; a missing text ``–``) and tables, the budget an
+evaluation ran, and the single-run files pages show (Fig. 4/7, videos)."""
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,6 +19,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from .collect import Collection
+from .evaluate_missing import last_call
 from .stats import PaperReference
 
 DPI = 200
@@ -29,9 +27,12 @@ PAGES = {"generalization": "Generalisation", "water": "The person in water",
          "transport": "Transport after holding", "horizontal": "The horizontal hold",
          "provenance": "Cost and provenance"}
 """The pages beyond the paper: ``reports/<name>.md`` and its title (the main page links them)."""
+TEXTS = Path(__file__).with_name("texts.md")
+"""The pages' fixed paragraphs: ``## <name>``, then paragraphs with ``{placeholders}``."""
 VIDEO_PREFIX = "video_"
 EVALUATE_CONTROLS = ("python -m wam.evaluate \"run_dir='{runs}'\" "
                      "\"protocols=[generalization,controls]\"")
+PAIR_LABELS = {"wl-w": "W+L − W", "w-pos": "W − P", "wl-pos": "W+L − P"}
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,20 @@ class Page:
         return scrub("\n".join([f"# {self.title}", "", *self.lines]).rstrip() + "\n")
 
 
+@functools.lru_cache(maxsize=1)
+def _texts() -> dict[str, list[str]]:
+    sections = TEXTS.read_text(encoding="utf-8").split("\n## ")[1:]
+    return {name.strip(): [" ".join(par.split()) for par in body.strip().split("\n\n")]
+            for name, _, body in (section.partition("\n") for section in sections)}
+
+
+def prose(name: str, **values: Any) -> str:
+    """The paragraphs of section ``name`` of ``texts.md`` (each one line), ``values`` filled in."""
+    return "\n".join(par.format(**values) for par in _texts()[name])
+
+
 def png(fig: Figure, dpi: int = DPI) -> bytes:
+    """The figure as PNG bytes."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
@@ -97,21 +111,18 @@ def link(name: str, title: str | None = None) -> str:
     return f"[{title or PAGES[name]}]({name}.md)"
 
 
-def _missing(x: Any) -> bool:
-    return x is None or (isinstance(x, float) and not math.isfinite(x))
-
-
-def num(x: Any, digits: int = 2) -> str:
-    """``x`` with ``digits`` decimals; ``n/a`` when missing or not finite."""
-    return "n/a" if _missing(x) else f"{x:.{digits}f}"
+def num(x: Any, digits: int = 2, sign: str = "") -> str:
+    """``x`` with ``digits`` decimals (``sign="+"``: always signed); ``n/a`` when missing or
+    not finite."""
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:{sign}.{digits}f}"
 
 
 def pct(x: Any) -> str:
-    return "n/a" if x is None or not math.isfinite(x) else f"{x:.1f}"
+    return num(x, 1)
 
 
 def corr(x: Any) -> str:
-    return "n/a" if x is None or not math.isfinite(x) else f"{x:+.2f}"
+    return num(x, 2, "+")
 
 
 def text(x: Any) -> str:
@@ -141,6 +152,34 @@ def dist_cell(dist: Mapping[str, Any] | None, digits: int) -> str:
 def seeds_cell(dist: Mapping[str, Any] | None, digits: int) -> str:
     """Every seed's value: ``0: 98.2, 1: 97.0``."""
     return ", ".join(f"{s}: {num(v, digits)}" for s, v in (dist or {}).get("seeds", {}).items())
+
+
+def budget(collection: Collection, paths: Iterable[str], protocols: Sequence[str],
+           form: str = "{b} × {e}") -> str:
+    """The budget the evaluations of the runs at ``paths`` ran (issue #26): ``form`` filled with
+    the ``batches`` (``b``; ``es``: its plural ending) and ``episodes`` (``e``) of each run's
+    last ``eval/meta.json`` call that ran any of ``protocols``, else (a run published without
+    its ``meta.json``) counted from its Table II rows; distinct budgets joined by `` or ``;
+    ``?`` where neither records one."""
+    calls = dict(zip(collection.runs["path"], collection.runs["eval_calls"], strict=True))
+    out = []
+    for path in dict.fromkeys(paths):
+        run_calls = calls.get(path)
+        call = last_call(run_calls if isinstance(run_calls, list) else [], protocols)
+        rows = collection.success[collection.success["path"] == path]
+        if not call and len(rows):
+            first = rows[rows["condition"] == rows["condition"].iloc[0]]
+            call = {"batches": first["batch"].nunique(),
+                    "episodes": len(first) // first["batch"].nunique()}
+        b, e = call.get("batches", "?"), call.get("episodes", "?")
+        out.append(form.format(b=b, e=e, es="" if b == 1 else "es"))
+    return " or ".join(dict.fromkeys(out)) or form.format(b="?", e="?", es="es")
+
+
+def primary_first(dirs: list[Path], collection: Collection) -> list[Path]:
+    """``dirs`` with the primary evaluation folder (``primary_eval_dir``) moved to the front."""
+    primary = primary_eval_dir(collection)
+    return [primary, *(d for d in dirs if d != primary)] if primary in dirs else dirs
 
 
 def primary_eval_dir(collection: Collection) -> Path | None:
@@ -197,12 +236,9 @@ def episode_videos(collection: Collection) -> dict[str, Path]:
     """``{name: gif}`` of every complete evaluated run's ``eval/videos/`` (``protocols=[video]``,
     ``wam.transport video=true``), the primary evaluation's first; a name is never replaced."""
     runs = collection.runs
-    dirs = [Path(d) for d in runs.loc[runs["complete"] & runs["has_eval"], "eval_dir"]]
-    primary = primary_eval_dir(collection)
-    if primary is not None and primary in dirs:
-        dirs.insert(0, dirs.pop(dirs.index(primary)))
     out: dict[str, Path] = {}
-    for eval_dir in dirs:
+    for eval_dir in primary_first([Path(d) for d in runs.loc[runs["complete"] & runs["has_eval"],
+                                                                 "eval_dir"]], collection):
         for gif in sorted((eval_dir / "videos").glob("*.gif")):
             out.setdefault(gif.stem, gif)
     return out

@@ -1,8 +1,7 @@
-"""The main page, ``reports/README.md``: first the summary (every claim of the paper, the
-paper's number, this project's under the paper's protocol and under the recipe, each a
-distribution over seeds, and the verdict; the claims and goals are ``targets.yaml``'s), how
-this setup differs from the paper's, then the paper's figures and tables (Fig. 6a, 6b, 8,
-Table II, the open-loop control, Fig. 4, Fig. 7) of the runs the report shows."""
+"""The main page, ``reports/README.md``: the summary (every claim of ``targets.yaml``: the
+paper's number, this project's under the paper's protocol and the recipe, each a distribution
+over seeds, the verdict), how this setup differs from the paper's, then the paper's figures and
+tables (Fig. 6a, 6b, 8, Table II, the open-loop control, Fig. 4, Fig. 7) of the shown runs."""
 
 from __future__ import annotations
 
@@ -12,14 +11,17 @@ from typing import Any
 import pandas as pd
 
 from . import groups
+from .evaluate_missing import SUCCESS
 from .figures import fig4_heatmaps, fig6a_reward, fig6b_online_eval, fig7_holds, fig8_noise
-from .horizontal import seeds_rows
+from .horizontal import seeds_table
 from .page import (
     EVALUATE_CONTROLS,
     PAGES,
+    PAIR_LABELS,
     Context,
     Page,
     add_videos,
+    budget,
     digits_of,
     dist_cell,
     holds_caption,
@@ -28,6 +30,7 @@ from .page import (
     load_matrices,
     num,
     primary_eval_dir,
+    prose,
     report_groups,
     seeds_cell,
     table,
@@ -46,7 +49,6 @@ from .targets import findings_lines, goal_of, load_targets, lookup, paper_value
 
 TITLE = "Reproduction report: Yuan et al., ICRA 2019"
 RUN_FIRST = "python -m wam.evaluate run_dir=RUN \"protocols=[success,floating,noise,pictures]\""
-PAIR_LABELS = {"wl-w": "W+L − W", "w-pos": "W − P", "wl-pos": "W+L − P"}
 
 
 def _paper_cell(paper: PaperReference, claim: Mapping[str, Any]) -> str:
@@ -152,9 +154,10 @@ def not_evaluated(results: Mapping[str, Any]) -> list[str]:
     return _per_protocol(results)[1]
 
 
-def horizontal_line(results: Mapping[str, Any]) -> list[str]:
-    """The horizontal hold under the table: the shipped policy (the paper gives no number) and,
-    when trained, the distribution over every seed of the recipe."""
+def horizontal_line(results: Mapping[str, Any], evaluated: str = "?") -> list[str]:
+    """The horizontal hold under the table: the shipped policy (the paper gives no number;
+    ``evaluated``: its evaluation's budget, ``page.budget``) or, when trained, the
+    distribution over every seed of the recipe."""
     row: dict[str, Any] = (results.get("success") or {}).get("horizontal") or {}
     seeds = results.get("horizontal_seeds") or {}
     if not row and not seeds:
@@ -165,11 +168,9 @@ def horizontal_line(results: Mapping[str, Any]) -> list[str]:
         dist = (seeds.get("conditions") or {}).get("horizontal")
         return [f"Horizontal hold (the paper shows it, Fig. 7, with no number), over every "
                 f"seed of the recipe (`{seeds['group']}`; goal ≥ {num(goal, 0)} %: "
-                f"{goal_verdict(dist, goal)}); {link('horizontal')}:", "",
-                *table(["condition", "shipped policy", "over seeds", "per seed"],
-                       seeds_rows(results))]
+                f"{goal_verdict(dist, goal)}); {link('horizontal')}:", "", *seeds_table(results)]
     return [f"Horizontal hold (the paper shows it, Fig. 7, with no number): the shipped "
-            f"horizontal policy (`{group}`, one policy, 5 × 100 episodes) holds the standard "
+            f"horizontal policy (`{group}`, one policy, {evaluated} episodes) holds the standard "
             f"body in {num(row['mean'], 1)} ± {num(row['std'], 2)} % (goal ≥ {num(goal, 0)} %: "
             f"{'met' if row['mean'] >= goal else 'missed'}); {link('horizontal')}.", ""]
 
@@ -181,30 +182,19 @@ def differences(results: Mapping[str, Any], versions: Mapping[str, str]) -> list
         f"{max((lookup(r, ['training', o, 'success']) or {}).get('n', 0) for o in r['groups'])}"
         " seeds" for n, r in (results.get("protocols") or {}).items()) or "no runs"
     return ["**How this setup differs from the paper's**", "",
-            f"- Simulator: MuJoCo {versions.get('mujoco', '?')} with this project's scene "
-            "(`wam/sim`), not the paper's simulation; the person's body and its three presets "
-            "are this project's (`wam/sim/humanoid.py`).",
-            "- Robot model: a Baxter arm model and joint controller of this project "
-            "(`wam/sim/baxter.py`), not the paper's.",
-            "- Network: Stable-Baselines3 recurrent PPO (LSTM policy; `algo=fast` in the "
-            "paper protocol, `algo=perceive` in the recipe), not the paper's implementation.",
-            f"- Budget: {budget} (the paper's Fig. 6 runs to 2000 episodes).",
-            "- Water: the paper's person is held by a soft weld (`env.water=anchor`, every "
-            "paper section); buoyancy (`buoyant`) is this project's addition "
-            f"({link('water', 'water page')}).", ""]
+            prose("summary.differences", mujoco=versions.get("mujoco", "?"), budget=budget,
+                  water=link("water", "water page")), ""]
 
 
-def lines(results: Mapping[str, Any], paper: PaperReference,
-          versions: Mapping[str, str]) -> list[str]:
-    """The summary: the claims table, the horizontal hold, the differences, the links."""
+def lines(results: Mapping[str, Any], paper: PaperReference, versions: Mapping[str, str],
+          horizontal: str = "?") -> list[str]:
+    """The summary: the claims table, the horizontal hold (``horizontal``: the shipped
+    policy's evaluation budget), the differences, the links."""
     runs, evaluate = _per_protocol(results)
-    return ["Numbers: mean [95 % stratified-bootstrap interval], IQM over seeds (Agarwal et "
-            "al. 2021); met / missed: the interval lies above / below the goal, undecided: the "
-            "goal is inside it; an ordering is reproduced only when every paired difference's "
-            "interval excludes zero (a tie is not met). Runs (config hashes):", "", *runs,
+    return [prose("summary.numbers"), "", *runs,
             *table(["claim", "paper", f"this project, {LABELS['paper']}",
                     f"this project, {LABELS['recipe']}", "verdict (paper protocol · recipe)"],
-                   claim_rows(results, paper)), *evaluate, *horizontal_line(results),
+                   claim_rows(results, paper)), *evaluate, *horizontal_line(results, horizontal),
             *differences(results, versions),
             "Beyond the paper: " + " · ".join(link(name) for name in PAGES) + ".", ""]
 
@@ -218,12 +208,7 @@ def looks_lines(results: Mapping[str, Any]) -> list[str]:
     if not rows:
         return []
     return ["## Does it look? — the open-loop control", "",
-            "Closed-loop minus open-loop success (points, the same episodes; open loop: the "
-            "episode's first observation fed at every step), per seed, then mean [95 % "
-            "interval], IQM over seeds. A policy that acts on what it sees loses success open "
-            "loop; one that plays a fixed motion does not (target for W+L: ≥ 20 points). "
-            f"Table II's conditions ({', '.join(TABLE2)}): `eval/controls.csv`; the grid's "
-            f"drift conditions ({', '.join(DRIFT)}): `eval/generalization.csv`.", "",
+            prose("summary.looks", table2=", ".join(TABLE2), drift=", ".join(DRIFT)), "",
             *table(["protocol", "obs", "Table II conditions", "drift conditions"], rows)]
 
 
@@ -244,7 +229,9 @@ def page(ctx: Context) -> Page:
     res, col = ctx.results, ctx.collection
     shown = res.get("groups") or {}
     versions = next((v for v in col.complete_runs["versions"] if isinstance(v, dict)), {})
-    p = Page("README", TITLE, lines(res, ctx.paper, versions))
+    success = col.success
+    p = Page("README", TITLE, lines(res, ctx.paper, versions, budget(
+        col, success.loc[success["condition"] == "horizontal", "path"], SUCCESS)))
     if ctx.meta.get("evaluations"):  # the budget of Table II, Fig. 8, Fig. 4/7 (wam.report)
         p.lines += [str(ctx.meta["evaluations"]), ""]
     training = groups.names(list((shown.get("training") or {}).values()))
@@ -261,18 +248,17 @@ def page(ctx: Context) -> Page:
     if col.noise.empty:
         p.lines += [f"No noise evaluation: `{RUN_FIRST}`.", ""]
     else:
-        p.figure("fig8_noise.png", fig8_noise(col.noise, ctx.paper),
-                 "Γ_U after each step per perception-noise σ, one policy (the group's lowest "
-                 "seed), 100 episodes per σ; band: 95 % t-interval of the mean. Right: the "
-                 "paper's curves (its bands look like ±1.96 s.d. of single episodes).")
-    table2 = success_table(col.success, ctx.paper)
-    p.lines += ["## Table II — success rates", "",
-                f"Success = final Γ > {SUCCESS_THRESHOLD:g} after 10 steps. The paper's statistic, "
-                "shown here as in the paper: one policy (the group's lowest seed), mean ± "
-                "population s.d. over its 5 batches of 100 episodes — a secondary number: the "
-                "summary's are over seeds. Files: `table_success.md`, `table_success.csv`.", "",
-                *(table2_lines(table2, shown.get("success") or {}) if len(table2) else
-                  [f"No Table II data: evaluate a run first (`{RUN_FIRST}`).", ""]),
+        p.figure("fig8_noise.png", fig8_noise(col.noise, ctx.paper), prose(
+            "summary.fig8", episodes=budget(col, col.noise["path"], ["noise"], "{e}")))
+    table2 = success_table(success, ctx.paper)
+    table2_md = table2_lines(table2, shown.get("success") or {}) if len(table2) else []
+    if table2_md:
+        p.files["table_success.csv"] = table2.to_csv(index=False, float_format="%.4f").encode()
+        p.files["table_success.md"] = "\n".join(table2_md).encode()
+    p.lines += ["## Table II — success rates", "", prose(
+        "summary.table2", threshold=SUCCESS_THRESHOLD, batches=budget(
+            col, success["path"], SUCCESS, "{b} batch{es} of {e} episodes")), "",
+                *(table2_md or [f"No Table II data: evaluate a run first (`{RUN_FIRST}`).", ""]),
                 "Every seed's value of the summary's numbers:", "",
                 *table(["claim", "protocol", "per seed"], seed_rows(res)), *looks_lines(res)]
     eval_dir = primary_eval_dir(col)

@@ -20,7 +20,7 @@ from wam.sim.transport_scene import TASKS
 from wam.sim.water import WATER_MODES
 
 from . import groups
-from .page import Context, Page, corr, pct, primary_eval_dir, table
+from .page import Context, Page, corr, pct, primary_first, table
 from .stats import CONDITIONS, SUCCESS_THRESHOLD, json_num
 
 TRANSPORT_TASKS = TASKS
@@ -118,13 +118,10 @@ def table_lines(ttable: pd.DataFrame) -> list[str]:
 def transport_frames(collection: Any) -> dict[str, Path]:
     """``{task: eval/transport_<task>_frames.png}`` of the runs with that task's rows, the
     primary evaluation's (``page.primary_eval_dir``) first, then in path order."""
-    transport, primary, out = collection.transport, primary_eval_dir(collection), {}
+    transport, out = collection.transport, {}
     for task in dict.fromkeys(transport["task"]) if len(transport) else ():
-        dirs = [collection.root / p / "eval"
-                for p in sorted(set(transport.loc[transport["task"] == task, "path"]))]
-        if primary is not None and primary in dirs:
-            dirs.insert(0, dirs.pop(dirs.index(primary)))
-        for eval_dir in dirs:
+        for eval_dir in primary_first([collection.root / p / "eval" for p in sorted(set(
+                transport.loc[transport["task"] == task, "path"]))], collection):
             png = eval_dir / f"transport_{task}_frames.png"
             if TRANSPORT_FRAMES.match(png.name) and png.is_file():
                 out[str(task)] = png
@@ -142,6 +139,8 @@ def page(ctx: Context) -> Page:
     shown = groups.names(list(((ctx.results.get("groups") or {}).get("transport") or {})
                               .values()))
     ttable = transport_table(col.transport)
+    p.files["table_transport.csv"] = ttable.to_csv(index=False, float_format="%.4f").encode()
+    p.files["table_transport.md"] = "\n".join(table_lines(ttable)).encode()
     p.lines += [f"Runs: {shown}. The paper shows transport only as pictures. Each deterministic "
                 "hold is followed by a transport and scored twice: Γ-success = final Γ > "
                 f"{SUCCESS_THRESHOLD:g} after the holding steps; physical hold = drag: the torso "

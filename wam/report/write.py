@@ -1,8 +1,7 @@
-"""The only module of wam.report that writes files: every page, its figures, the tables and
-results.json. The numbers are computed once (``results``), each page is one module turning
-them and the grouped runs into its text and figures (``page.Page``), and everything is
-rendered in memory before it is written atomically (``wam.files.atomic_write_bytes``); report
-files of an earlier report that have no data now are removed.
+"""The only module of wam.report that writes files: results.json (``results``, computed once)
+and each page's text and files (``page.Page``), all rendered in memory, then written atomically
+(``wam.files.atomic_write_bytes``); report files of an earlier report without data now are
+removed.
 """
 
 from __future__ import annotations
@@ -20,7 +19,7 @@ from .collect import Collection
 from .groups import shown
 from .page import PAGES, VIDEO_PREFIX, Context
 from .results import report_results
-from .stats import OBS_ORDER, PaperReference, load_paper_reference, success_table
+from .stats import OBS_ORDER, PaperReference, load_paper_reference
 
 MODULES = (summary, generalization, water, transport, horizontal, provenance)
 """The pages, the main page first (``reports/README.md``, then ``reports/<name>.md``)."""
@@ -64,21 +63,10 @@ def write_report(collection: Collection, out_dir: str | Path,
     everything = collection if everything is None else everything
     results = report_results(collection, everything, paper, meta, expected_obs, expected_seeds,
                              scenario, body, sigma)
-    shown_runs = shown(collection, scenario, body, sigma)
-    payload: dict[str, bytes] = {}
-    table = success_table(shown_runs.success, paper)
-    if not table.empty:
-        payload["table_success.csv"] = table.to_csv(index=False, float_format="%.4f").encode()
-        payload["table_success.md"] = "\n".join(summary.table2_lines(
-            table, results["groups"]["success"])).encode()
-    ttable = transport.transport_table(shown_runs.transport)
-    if not ttable.empty:
-        payload["table_transport.csv"] = ttable.to_csv(index=False, float_format="%.4f").encode()
-        payload["table_transport.md"] = "\n".join(transport.table_lines(ttable)).encode()
-    payload["results.json"] = (
-        json.dumps(results, indent=2, default=_json_default, allow_nan=False) + "\n").encode()
+    payload = {"results.json": (json.dumps(results, indent=2, default=_json_default,
+                                           allow_nan=False) + "\n").encode()}
     meta["wall_time_s"] = float(meta.get("wall_time_s") or 0.0) + time.perf_counter() - start
-    ctx = Context(shown_runs, everything, results, paper, meta, out)
+    ctx = Context(shown(collection, scenario, body, sigma), everything, results, paper, meta, out)
     for module in MODULES:
         page = module.page(ctx)
         payload.update(page.files)

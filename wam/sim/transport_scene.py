@@ -1,7 +1,8 @@
 """The transport scene: the holding scene with a mobile robot, water drag and a seat.
 
-The paper shows transport only in pictures; here it is measured (``wam.protocols.transport_protocol``
-holds and transports with a trained policy, ``python -m wam.transport`` is its command line).
+The paper shows transport only in pictures; here it is measured
+(``wam.protocols.transport_protocol`` holds and transports with a trained policy,
+``python -m wam.transport`` is its command line).
 This module is the physics: in ``TransportScene`` the torso body ``base`` (with the pedestal,
 which moves with it) gets a slide joint along x (``base_slide_x``, driven by the position
 actuator ``base_drive``) and one along z (``base_slide_z``, actuator ``base_lift``). After the
