@@ -18,7 +18,8 @@ QUOTED = [(page, m["runs"], m["table"]) for page in sorted((REPO / "docs").glob(
 
 def test_the_recipe_page_quotes_its_tables() -> None:
     assert {runs for page, runs, _ in QUOTED if page.name == "recipe.md"} >= {
-        "reports/runs/recipe", "docs/diagnosis_runs/recipe_noise"}
+        "reports/runs/recipe", "docs/diagnosis_runs/recipe_noise",
+        "docs/diagnosis_runs/recipe_tilt"}
 
 
 @pytest.mark.parametrize(("page", "runs", "table"), QUOTED,
