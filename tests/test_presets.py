@@ -83,12 +83,16 @@ def _kind(preset: Path) -> str:
 
 
 def experiments() -> set[str]:
-    """The experiments a training command of this repository makes (``runs/<experiment>``)."""
+    """The experiments a training command of this repository makes (``runs/<experiment>``): a
+    preset's, or the ``experiment=`` of a documented ``python -m wam.run`` command."""
     made = {"default"}
     for preset in SWEEPS.glob("*.yaml"):
         experiment = yaml.safe_load(preset.read_text()).get("experiment")
         if experiment:
             made.add(str(experiment))
+    for example in EXAMPLES:
+        if example.words[2:3] == ("wam.run",):
+            made |= {w.split("=", 1)[1] for w in example.words[3:] if w.startswith("experiment=")}
     return made
 
 
