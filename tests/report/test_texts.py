@@ -59,5 +59,6 @@ def test_budget_without_meta_counts_the_table_rows_else_says_unknown() -> None:
     rows = [("c", b, e) for b in range(2) for e in range(30)]
     col = _collection({"c": float("nan"), "d": None}, rows)
     assert page.budget(col, ["c"], SUCCESS) == "2 × 30"
+    assert page.budget(col, ["c"], ["noise"]) == "? × ?"  # Table II rows say nothing of noise
     assert page.budget(col, ["d"], SUCCESS) == "? × ?"
     assert page.budget(col, [], SUCCESS) == "? × ?"

@@ -19,7 +19,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from .collect import Collection
-from .evaluate_missing import last_call
+from .evaluate_missing import SUCCESS, last_call
 from .stats import PaperReference
 
 DPI = 200
@@ -159,7 +159,7 @@ def budget(collection: Collection, paths: Iterable[str], protocols: Sequence[str
     """The budget the evaluations of the runs at ``paths`` ran (issue #26): ``form`` filled with
     the ``batches`` (``b``; ``es``: its plural ending) and ``episodes`` (``e``) of each run's
     last ``eval/meta.json`` call that ran any of ``protocols``, else (a run published without
-    its ``meta.json``) counted from its Table II rows; distinct budgets joined by `` or ``;
+    its ``meta.json``) for Table II counted from its rows; distinct budgets joined by `` or ``;
     ``?`` where neither records one."""
     calls = dict(zip(collection.runs["path"], collection.runs["eval_calls"], strict=True))
     out = []
@@ -167,7 +167,7 @@ def budget(collection: Collection, paths: Iterable[str], protocols: Sequence[str
         run_calls = calls.get(path)
         call = last_call(run_calls if isinstance(run_calls, list) else [], protocols)
         rows = collection.success[collection.success["path"] == path]
-        if not call and len(rows):
+        if not call and len(rows) and set(protocols) & set(SUCCESS):
             first = rows[rows["condition"] == rows["condition"].iloc[0]]
             call = {"batches": first["batch"].nunique(),
                     "episodes": len(first) // first["batch"].nunique()}
