@@ -184,6 +184,7 @@ def test_table2_of_every_seed_per_domain(tmp_path: Path) -> None:
     text = "\n".join(markdown_lines(res))
     assert "Table II conditions for the `paper` policies" in text
     assert "Table II conditions for the `wide` policies" in text
+    assert text.count("each seed 1 × 4 episodes") == 2  # the budget the runs' rows show
 
 
 def test_noise_cost_sentence() -> None:

@@ -35,6 +35,9 @@ def make_run(root: Path, name: str, scenario: str = "upright", trained: str | No
         rows = own.assign(water=other, success=[1] * int(n * buoyant)
                           + [0] * (n - int(n * buoyant)))
         rows.to_csv(run / "eval" / "water.csv", index=False)
+        (run / "eval" / "meta.json").write_text(json.dumps({"calls": [
+            {"protocols": ["success"], "batches": 5, "episodes": 100},
+            {"protocols": ["water"], "batches": 1, "episodes": n}]}))
     if cradle is not None:
         pd.DataFrame([{"task": "cradle", "body": b, "episode": k, "final_linking": 1.6,
                        "gamma_success": 1, "robot_displacement": 0.15,
@@ -55,6 +58,7 @@ def test_policies_in_both_waters_side_by_side(tmp_path: Path) -> None:
                    ("buoyant", "buoyant"): 80.0, ("buoyant", "anchor"): 30.0}
     lines = "\n".join(water.markdown_lines(water.results(collect(tmp_path, domain=None), None)))
     assert "90.0 %" in lines and "50.0 %" in lines and "| buoyant | standard |" in lines
+    assert "(Table II conditions, 1 × 10 episodes," in lines  # the budget the water call ran
 
 
 def test_horizontal_training_and_cradle(tmp_path: Path) -> None:

@@ -20,8 +20,9 @@ import numpy as np
 import pandas as pd
 
 from .collect import Collection
+from .evaluate_missing import SUCCESS
 from .figures import generalization_bars
-from .page import Context, Page, dist_cell, png, table
+from .page import Context, Page, budget, dist_cell, png, table
 from .stats import (
     OBS_LABELS,
     SUCCESS_THRESHOLD,
@@ -218,6 +219,8 @@ def results(collection: Collection, calibration: Mapping[str, Any] | None = None
         t2 = table2_by_seed(collection, domain)
         out[f"table2_{domain}"] = records(t2.groupby(["obs", "condition"])["success"].agg(
             ["mean", "std", "count"]).reset_index())
+        out[f"table2_{domain}_budget"] = budget(
+            collection, collection.domain(domain).success["path"], SUCCESS, "{b} × {e}")
     out["noise_wide"] = records(noise_by_seed(collection, "wide").groupby(["obs", "sigma"])[
         ["linking", "success"]].mean().reset_index())
     out["targets"] = _targets(grid[~grid["condition"].isin(gone)], t2)  # t2: wide's (last)
@@ -354,7 +357,8 @@ def markdown_lines(res: dict[str, Any]) -> list[str]:
     for domain in TABLE2_DOMAINS:
         if res.get(f"table2_{domain}"):
             lines += ["", f"Table II conditions for the `{domain}` policies (success %, mean ± "
-                      "s.d. over seeds, each seed 5 × 100 episodes):", "",
+                      f"s.d. over seeds, each seed {res.get(f'table2_{domain}_budget', '?')} "
+                      "episodes):", "",
                       *table(["obs", "condition", "mean", "s.d.", "seeds"],
                              [[OBS_LABELS.get(r["obs"], r["obs"]), r["condition"],
                                f"{r['mean']:.1f}", "–" if r["std"] is None else f"{r['std']:.1f}",

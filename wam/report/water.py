@@ -18,7 +18,7 @@ from typing import Any
 import pandas as pd
 
 from .collect import Collection
-from .page import Context, Page, num, table
+from .page import Context, Page, budget, num, table
 from .stats import records
 
 SATURATED = 0.99
@@ -126,6 +126,7 @@ def results(collection: Collection, calibration: Mapping[str, Any] | None) -> di
     calibration = calibration or {}
     out: dict[str, Any] = {
         "policies": records(policy_table(collection)),
+        "policies_budget": budget(collection, collection.water["path"], ["water"]),
         "training": records(training_table(collection)),
         "cradle": records(cradle_table(collection)), "drag": records(drag_table(collection)),
         "scripted": {}, "height": dict(calibration.get("horizontal_height") or {}),
@@ -204,8 +205,9 @@ def markdown_lines(res: Mapping[str, Any]) -> list[str]:
                   for r in g.itertuples()}
             rows.append([_policy(label), label["trained_water"], label["condition"],
                          by.get("anchor", "—"), by.get("buoyant", "—")])
-        lines += ["Trained policies in both water models (Table II conditions, 5 × 100 "
-                  "episodes, the same seeds; success %, mean final Γ):", "",
+        lines += ["Trained policies in both water models (Table II conditions, "
+                  f"{res.get('policies_budget', '?')} episodes, the same seeds; success %, mean "
+                  "final Γ):", "",
                   *table(["policy", "trained with", "condition", "anchor", "buoyant"], rows)]
     cradle = [r for r in res.get("cradle") or [] if r]
     if cradle:
