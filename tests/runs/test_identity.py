@@ -6,6 +6,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
+import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
 
@@ -17,7 +18,7 @@ from wam.config import (
     register_configs,
     validate,
 )
-from wam.runs.folders import read_config, run_folders
+from wam.runs.folders import load_yaml, read_config, run_folders
 from wam.runs.identity import (
     EXCLUDED,
     LAYOUT,
@@ -150,3 +151,13 @@ def test_portable_command_drops_where_and_how_but_keeps_what() -> None:
                                       "wide seed=0 obs=wl train.episodes=15000 +experiment=x")
     assert portable_command("python -m wam.run seed=3") == "python -m wam.run seed=3"
     assert {"runs_root", "train.progress"} <= set(EXCLUDED) and "algo.vec_env" in LAYOUT
+
+
+def test_load_yaml_gives_what_safe_load_gives_and_builds_no_object() -> None:
+    """The fast loader reads every committed config as ``yaml.safe_load`` does, and refuses a
+    Python tag as the safe loader does."""
+    texts = [p.read_text() for p in sorted(PUBLISHED.rglob("config.yaml"))]
+    assert len(texts) > 30
+    assert [load_yaml(t) for t in texts] == [yaml.safe_load(t) for t in texts]
+    with pytest.raises(yaml.YAMLError):
+        load_yaml("!!python/object/apply:os.system ['true']")

@@ -30,7 +30,7 @@ from wam.agents.logs import EVAL_FIELDS, OUTCOME_FIELDS
 from wam.protocols.transport_protocol import CSV_COLUMNS as TRANSPORT_CSV_COLUMNS
 from wam.protocols.transport_protocol import fill_water
 from wam.provenance import eval_calls
-from wam.runs.folders import run_folders
+from wam.runs.folders import load_yaml, run_folders
 from wam.runs.identity import EXCLUDED, HASH_CHARS, group_name, identity, lookup, normalised
 
 from .protocols import protocol_of
@@ -148,13 +148,13 @@ def config_groups(config: dict[str, Any]) -> tuple[str, str]:
 
 @functools.lru_cache(maxsize=4096)
 def _groups_of_text(text: str) -> tuple[str, str]:
-    return config_groups(yaml.safe_load(text) or {})
+    return config_groups(load_yaml(text) or {})
 
 
 def _read_config(row: dict[str, Any], config_path: Path, warnings: list[str]) -> None:
     try:
         text = config_path.read_text(encoding="utf-8")
-        config = yaml.safe_load(text) or {}
+        config = load_yaml(text) or {}
         row["group"], row["comparison"] = _groups_of_text(text)
         row["experiment"] = str(config.get("experiment", ""))
         row["protocol"] = protocol_of(config)

@@ -10,6 +10,10 @@ import yaml
 
 from .identity import CONFIG_FILE, lookup, normalised
 
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader where PyYAML was built with it (about ten times faster: the chain and the
+report read every run's config), else the pure-Python one; both build the same plain data."""
+
 SKIPPED_PARTS = (".sweeps", "checkpoints", "eval", "tb")
 """Folders below which no run lives (Hydra's sweep bookkeeping, a run's own subfolders)."""
 
@@ -29,10 +33,22 @@ def run_folders(root: str | Path) -> list[Path]:
                   if not any(part in SKIPPED_PARTS for part in p.relative_to(root).parts))
 
 
+def load_yaml(text: str) -> Any:
+    """``text`` parsed as YAML by the safe loader (plain data only; ``yaml.YAMLError`` if bad).
+
+    Args:
+        text: a YAML document.
+
+    Returns:
+        Its mappings, lists and scalars, as ``yaml.safe_load`` gives them.
+    """
+    return yaml.load(text, Loader=_LOADER)  # a safe loader: plain data only
+
+
 def read_config(run_dir: Path) -> dict[str, Any]:
     """A run's ``config.yaml`` as plain data (``ValueError``: unreadable, one line)."""
     try:
-        data = yaml.safe_load((run_dir / CONFIG_FILE).read_text(encoding="utf-8")) or {}
+        data = load_yaml((run_dir / CONFIG_FILE).read_text(encoding="utf-8")) or {}
     except (OSError, yaml.YAMLError) as err:
         raise ValueError(f"{run_dir / CONFIG_FILE}: unreadable ({err})") from None
     if not isinstance(data, dict):
