@@ -40,9 +40,12 @@ def tests(session: nox.Session) -> None:
 
 @nox.session
 def slow(session: nox.Session) -> None:
-    """Long end-to-end tests (resume after signals, full evaluation protocols)."""
+    """Long end-to-end tests (resume after signals, full evaluation protocols, the other
+    scenes and CLI paths the default suite covers once), on two workers as ``tests``; CI runs
+    it after ``tests``."""
     _install(session)
-    session.run("pytest", "-q", "-m", "slow", *session.posargs, env=ENV)
+    session.run("pytest", "-q", "-p", "no:cacheprovider", "-m", "slow", "-n", "2", "--dist",
+                "loadgroup", *session.posargs, env=ENV)
 
 
 @nox.session

@@ -35,7 +35,13 @@ SMALLER = {"bench_chain": {"runs": 1}}
 (still through ``run_stages`` with one and two slots), not two, which halves its trainings."""
 
 
-@pytest.mark.parametrize("path", BENCHMARKS, ids=[p.stem for p in BENCHMARKS])
+END_TO_END = {"bench_chain", "bench_deploy"}
+"""Benchmarks whose one iteration trains runs or starts processes (tens of seconds): checked by
+the ``slow`` session (CI runs it), so the default suite stays within five minutes."""
+
+
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow) if p.stem in END_TO_END
+                                  else p for p in BENCHMARKS], ids=[p.stem for p in BENCHMARKS])
 def test_benchmark_runs_one_iteration(path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     module = load(path)
     module.run(iterations=1, **SMALLER.get(path.stem, {}))

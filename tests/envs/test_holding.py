@@ -476,8 +476,9 @@ def finite_run(scenario: str, body: str, motion: str, steps: int, seed: int,
     return unstable
 
 
-@pytest.mark.parametrize("water", WATER_MODES)
-@pytest.mark.parametrize("scenario", SCENARIOS)
+@pytest.mark.parametrize(("scenario", "water"), [
+    pytest.param(s, w, marks=() if (s, w) == (SCENARIOS[0], WATER_MODES[0]) else pytest.mark.slow)
+    for s in SCENARIOS for w in WATER_MODES])  # the paper's scene by default, the rest: nox -s slow
 def test_random_actions_stay_finite(scenario: str, water: str) -> None:
     for body in ("standard", "slim", "stout"):
         for motion in MOTIONS:
