@@ -40,11 +40,20 @@ def tests(session: nox.Session) -> None:
 
 @nox.session
 def slow(session: nox.Session) -> None:
-    """Long end-to-end tests (resume after signals, full evaluation protocols, the other
-    scenes and CLI paths the default suite covers once), on two workers as ``tests``; CI runs
-    it after ``tests``."""
+    """Long end-to-end tests (resume after signals, full evaluation protocols, sweeps through
+    optuna and submitit) and the repeats, on two workers as ``tests``."""
     _install(session)
-    session.run("pytest", "-q", "-p", "no:cacheprovider", "-m", "slow", "-n", "2", "--dist",
+    session.run("pytest", "-q", "-p", "no:cacheprovider", "-m", "slow or repeat", "-n", "2",
+                "--dist", "loadgroup", *session.posargs, env=ENV)
+
+
+@nox.session
+def repeats(session: nox.Session) -> None:
+    """The end-to-end paths the default suite covers once, run again for the other scenes, CLI
+    commands and options (``pytest -m repeat``). CI runs it after ``tests``, so keeping the
+    default suite short drops no assertion from CI."""
+    _install(session)
+    session.run("pytest", "-q", "-p", "no:cacheprovider", "-m", "repeat", "-n", "2", "--dist",
                 "loadgroup", *session.posargs, env=ENV)
 
 

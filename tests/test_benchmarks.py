@@ -37,10 +37,10 @@ SMALLER = {"bench_chain": {"runs": 1}}
 
 END_TO_END = {"bench_chain", "bench_deploy"}
 """Benchmarks whose one iteration trains runs or starts processes (tens of seconds): checked by
-the ``slow`` session (CI runs it), so the default suite stays within five minutes."""
+the ``repeats`` session (CI runs it), so the default suite stays short."""
 
 
-@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow) if p.stem in END_TO_END
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.repeat) if p.stem in END_TO_END
                                   else p for p in BENCHMARKS], ids=[p.stem for p in BENCHMARKS])
 def test_benchmark_runs_one_iteration(path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     module = load(path)

@@ -304,7 +304,7 @@ def test_unknown_option_fails_in_hydra_without_traceback(cli: Cli, tmp_path: Pat
 # --- the sweep ---------------------------------------------------------------------------------
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_sweep_runs_all_and_rerun_skips_all(cli: Cli, tiny_args: tuple[str, ...],
                                             tmp_path: Path, compose_cfg) -> None:
     # 4 episodes a run (2 PPO updates): what is checked is the sweep's bookkeeping, not training

@@ -140,7 +140,7 @@ def test_evaluation_is_deterministic(cli: Cli, evaluated: tuple[Path, subprocess
             np.testing.assert_array_equal(a[key], b[key])
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_folder_of_runs_evaluates_every_complete_run(
         cli: Cli, tiny_run: TinyRun, evaluated: tuple[Path, subprocess.CompletedProcess],
         tmp_path: Path) -> None:

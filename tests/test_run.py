@@ -345,7 +345,7 @@ def test_resumed_run_counts_only_completed_timesteps(resumed: dict[str, Any],
     assert (even["timesteps"] == STEPS * even["episode"]).all()
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_rerun_completes_a_run_killed_during_its_final_evaluation(
         cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
     run_dir, args = copied_run(tiny_run, tmp_path)
@@ -387,7 +387,7 @@ def test_resumed_run_uses_train_torch_threads(tiny_run: TinyRun, tmp_path: Path,
 # --- the paper's algorithm preset --------------------------------------------------------------
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_paper_algo_tiny_run(cli: Cli, tmp_path: Path) -> None:
     proc = cli("run", f"runs_root={tmp_path}", "train=smoke", "algo=paper",
                "train.final_eval_episodes=4")

@@ -210,7 +210,7 @@ def test_cli_bad_task_exits_2(cli: Cli, tmp_path: Path) -> None:
     assert len(lines) == 1 and lines[0].startswith("error: task='fly'") and "drag, lift" in lines[0]
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_cli_lift_records_the_self_support(tiny_run: Any, cli: Cli, tmp_path: Path) -> None:
     run_dir = copy_run(tiny_run, tmp_path)
     proc = cli("transport", f"run_dir={quoted(run_dir)}", "task=lift", "episodes=1",
@@ -233,7 +233,7 @@ def test_cli_bad_lift_shares_exit_2(cli: Cli, tmp_path: Path) -> None:
     assert proc.stderr.strip().startswith("error: lift_self_support + lift_gravcomp = 1.3")
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_cli_cradle_needs_buoyant_water(tiny_run: Any, cli: Cli, tmp_path: Path) -> None:
     run_dir = copy_run(tiny_run, tmp_path)
     proc = cli("transport", f"run_dir={quoted(run_dir)}", "task=cradle", "episodes=1",
@@ -247,7 +247,7 @@ def test_cli_cradle_needs_buoyant_water(tiny_run: Any, cli: Cli, tmp_path: Path)
     assert proc.returncode == 2 and proc.stderr.strip().startswith("error: water='sea'")
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_cli_cradle_records_the_arm_load(tiny_run: Any, cli: Cli, tmp_path: Path) -> None:
     run_dir = copy_run(tiny_run, tmp_path)
     proc = cli("transport", f"run_dir={quoted(run_dir)}", "task=cradle", "water=buoyant",
@@ -261,7 +261,7 @@ def test_cli_cradle_records_the_arm_load(tiny_run: Any, cli: Cli, tmp_path: Path
     assert 0.0 <= frame["torque_share"].iloc[0] <= 1.0 + 1e-6
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_cli_takes_a_shipped_policy_by_name(cli: Cli) -> None:
     proc = cli("transport", "run_dir=nonesuch", timeout=60)
     assert proc.returncode == 2

@@ -203,7 +203,7 @@ def test_evaluate_cli_never_runs_the_payload(cli: Cli, evil_run: tuple[Path, Pat
     assert not (run / "eval").exists() and not marker.exists()
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_transport_cli_refuses_evil_weights(cli: Cli, evil_weights: tuple[Path, Path]) -> None:
     run, marker = evil_weights
     proc = cli("transport", f"run_dir='{run}'", "episodes=1", "bodies=[standard]",
@@ -225,7 +225,7 @@ def _resumable_copy(tiny_run: TinyRun, runs_root: Path) -> Path:
     return run
 
 
-@pytest.mark.slow
+@pytest.mark.repeat
 def test_resume_never_runs_the_payload(cli: Cli, tiny_run: TinyRun, tmp_path: Path) -> None:
     runs_root = tmp_path / "runs"
     run = _resumable_copy(tiny_run, runs_root)

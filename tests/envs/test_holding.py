@@ -477,8 +477,8 @@ def finite_run(scenario: str, body: str, motion: str, steps: int, seed: int,
 
 
 @pytest.mark.parametrize(("scenario", "water"), [
-    pytest.param(s, w, marks=() if (s, w) == (SCENARIOS[0], WATER_MODES[0]) else pytest.mark.slow)
-    for s in SCENARIOS for w in WATER_MODES])  # the paper's scene by default, the rest: nox -s slow
+    pytest.param(s, w, marks=() if (s, w) == (SCENARIOS[0], WATER_MODES[0]) else pytest.mark.repeat)
+    for s in SCENARIOS for w in WATER_MODES])  # the paper's scene by default, the rest: repeats
 def test_random_actions_stay_finite(scenario: str, water: str) -> None:
     for body in ("standard", "slim", "stout"):
         for motion in MOTIONS:
